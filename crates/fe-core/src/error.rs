@@ -1,0 +1,86 @@
+//! Error type of `fe-core`.
+
+use thiserror::Error;
+
+/// Every failure `fe-core` reports. Payloads name the element, node, DOF or
+/// iteration so that a user can find the cause.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CoreError {
+    /// An element reported a problem while computing its matrices.
+    #[error("element {element}: {message}")]
+    Element {
+        /// Element id (user numbering when known, else the index).
+        element: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A node index is out of range of the DOF map.
+    #[error("node index {node} is out of range (the model has {n_nodes} nodes)")]
+    NodeOutOfRange {
+        /// Offending node index.
+        node: usize,
+        /// Number of nodes in the map.
+        n_nodes: usize,
+    },
+    /// Dimensions of two operands do not agree.
+    #[error("dimension mismatch in {context}: expected {expected}, got {got}")]
+    Dimension {
+        /// Where the mismatch was found.
+        context: &'static str,
+        /// Expected size.
+        expected: usize,
+        /// Actual size.
+        got: usize,
+    },
+    /// A matrix that must be positive definite is not (Cholesky failed).
+    #[error("{what} is not positive definite (Cholesky failed{detail})")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Additional detail, such as the shift used.
+        detail: String,
+    },
+    /// The model has no free DOFs left after constraints.
+    #[error("the model has no free degrees of freedom")]
+    NoFreeDofs,
+    /// An iterative method hit its iteration cap.
+    #[error("{method} did not converge after {iterations} iterations: {detail}")]
+    NotConverged {
+        /// Name of the method.
+        method: &'static str,
+        /// Iterations performed.
+        iterations: usize,
+        /// What did not converge (e.g. how many of the wanted pairs, largest residual).
+        detail: String,
+    },
+    /// The Sturm-sequence check found that the eigen solver missed modes.
+    #[error(
+        "Sturm check failed: {expected} eigenvalues lie below {bound_hz:.6} Hz but {found} were found"
+    )]
+    MissedModes {
+        /// Count of eigenvalues below the bound, from the LDLᵀ inertia.
+        expected: usize,
+        /// Count the solver returned below the bound.
+        found: usize,
+        /// The frequency bound used for the count.
+        bound_hz: f64,
+    },
+    /// A non-finite value was found.
+    #[error("non-finite value in {context} at index {index}")]
+    NonFinite {
+        /// Where.
+        context: &'static str,
+        /// Index of the entry.
+        index: usize,
+    },
+    /// Invalid argument (message says which and why).
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+    /// An error from the linear-algebra backend.
+    #[error("linear algebra backend: {0}")]
+    Backend(String),
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = CoreError> = std::result::Result<T, E>;

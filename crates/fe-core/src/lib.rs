@@ -1,0 +1,46 @@
+//! # fe-core
+//!
+//! The shared finite-element core of flexdrive. Every other crate of the
+//! workspace builds on it:
+//!
+//! * [`dof`]: the six nodal DOFs `ux uy uz θx θy θz` and the free-DOF
+//!   numbering [`DofMap`] (fixed DOFs removed);
+//! * [`element`]: the [`Element`] trait (matrices into caller buffers, global
+//!   axes, node-major local DOF order);
+//! * [`assembly`]: sparse assembly whose pattern is built once and whose
+//!   values are refilled without reallocating;
+//! * [`sparse`]: the [`CscMatrix`] exchange format;
+//! * [`linalg`]: sparse Cholesky with symbolic reuse, LDLᵀ inertia (Sturm
+//!   count), static solve;
+//! * [`modal`]: the lowest eigenpairs of `K φ = ω² M φ` by shift-invert
+//!   thick-restart Lanczos, with residual, orthogonality and Sturm checks;
+//! * [`mesh`]: the neutral mesh that input readers produce;
+//! * trait sketches [`Substructure`], [`Excitation`], [`Integrator`],
+//!   [`SecondOrderSystem`], finished by their crates' issues.
+//!
+//! Units are SI throughout (m, kg, s, N, rad).
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+pub mod assembly;
+pub mod dof;
+pub mod element;
+pub mod error;
+pub mod excitation;
+pub mod integrator;
+pub mod linalg;
+pub mod mesh;
+pub mod modal;
+pub mod sparse;
+pub mod substructure;
+#[cfg(feature = "test-support")]
+pub mod test_support;
+
+pub use assembly::{Assembler, MatrixKind};
+pub use dof::{DOF_PER_NODE, Dof, DofMap};
+pub use element::Element;
+pub use error::{CoreError, Result};
+pub use excitation::{Excitation, ExcitationContext};
+pub use integrator::{ImplicitCoefficients, Integrator, SecondOrderSystem};
+pub use mesh::Mesh;
+pub use sparse::CscMatrix;
+pub use substructure::Substructure;

@@ -1,0 +1,613 @@
+//! Lowest eigenpairs of the generalized symmetric problem `K φ = ω² M φ`.
+//!
+//! # Method
+//! * **Sparse path** (default for `n > DENSE_LIMIT`): `K − σM` is factored
+//!   once by sparse Cholesky with a shift σ < 0 (so that free-free
+//!   structures, whose `K` is singular, still factor), and a thick-restart
+//!   Lanczos method with full re-orthogonalisation (twice, classical
+//!   Gram–Schmidt in the M-inner product) runs on the M-self-adjoint operator
+//!   `Op = (K − σM)⁻¹ M`, whose eigenvalues `θ = 1/(λ − σ)` are largest for
+//!   the lowest `λ = ω²` (Wu & Simon, SIAM J. Matrix Anal. Appl. 22, 2000;
+//!   Ericsson & Ruhe, Math. Comp. 35, 1980). Converged Ritz pairs are locked
+//!   and deflated. Each restart also injects a fresh random vector, so that
+//!   repeated eigenvalues (axisymmetric parts, the six rigid-body modes of a
+//!   free body) are found: a single Krylov sequence holds only one vector
+//!   per eigenspace.
+//! * **Sturm check**: after convergence, the inertia of an LDLᵀ factorization
+//!   of `K − bM`, with `b` just above the highest returned eigenvalue, counts
+//!   the eigenvalues below `b` (Sylvester). If the solver holds fewer, it
+//!   keeps iterating; if it cannot close the gap within the cap, it returns
+//!   [`CoreError::MissedModes`].
+//! * **Dense path** (small systems): Cholesky `M = L Lᵀ`, then the standard
+//!   symmetric problem `L⁻¹ K L⁻ᵀ y = λ y` by faer's `self_adjoint_eigen`.
+//!
+//! Every loop has a cap; failure to converge is an error naming how many
+//! pairs converged and the worst residual.
+//!
+//! # Cost
+//! One symbolic + numeric Cholesky of `K − σM`, one LDLᵀ for the Sturm
+//! check, and per Lanczos step one sparse solve (O(nnz(L))), one sparse
+//! matrix-vector product and O(n · (m + locked)) orthogonalisation work,
+//! with `m` the basis size (about `2·modes`). Memory: `3 · n · m` floats for
+//! the basis, `M·`basis and `Op·`basis, plus the factor.
+
+use faer::{Mat, Side};
+
+use crate::error::{CoreError, Result};
+use crate::linalg::{SparseCholesky, sturm_count};
+use crate::sparse::CscMatrix;
+
+/// Systems up to this size use the dense path by default.
+pub const DENSE_LIMIT: usize = 400;
+
+/// Options of [`solve_modes`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalOptions {
+    /// Number of lowest modes wanted.
+    pub modes: usize,
+    /// Shift σ (rad²/s²) of the factorization `K − σM`; must be negative.
+    /// `None`: `−10⁻⁶ · mean(diag K)/mean(diag M)`, a scale-free value well
+    /// below the first elastic eigenvalue of practical meshes.
+    pub shift: Option<f64>,
+    /// Relative residual tolerance of the Lanczos Ritz pairs,
+    /// `‖Op u − θ u‖_M ≤ tol · θ`.
+    pub tol: f64,
+    /// Cap on Lanczos restarts.
+    pub max_restarts: usize,
+    /// Run the Sturm-sequence check (one extra LDLᵀ factorization).
+    pub sturm_check: bool,
+    /// Force the dense (`Some(true)`) or sparse (`Some(false)`) path.
+    pub dense: Option<bool>,
+    /// Seed of the start vectors (results are deterministic for a seed).
+    pub seed: u64,
+    /// Block size of the Krylov expansion (1–8). A block of `p` start
+    /// vectors finds eigenvalues of multiplicity up to `p` in one sweep;
+    /// higher multiplicities are completed through the Sturm check.
+    pub block: usize,
+}
+
+impl Default for ModalOptions {
+    fn default() -> Self {
+        ModalOptions {
+            modes: 10,
+            shift: None,
+            tol: 1e-10,
+            max_restarts: 200,
+            sturm_check: true,
+            dense: None,
+            seed: 0x5eed_f1e7,
+            block: 2,
+        }
+    }
+}
+
+impl ModalOptions {
+    /// Options asking for `modes` modes, other fields default.
+    pub fn with_modes(modes: usize) -> Self {
+        ModalOptions {
+            modes,
+            ..Default::default()
+        }
+    }
+}
+
+/// Work counters of a modal solve.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModalStats {
+    /// Numeric factorizations (Cholesky and LDLᵀ).
+    pub factorizations: usize,
+    /// Applications of the operator (sparse solves).
+    pub operator_applications: usize,
+    /// Lanczos restarts.
+    pub restarts: usize,
+    /// Whether the dense path was used.
+    pub dense: bool,
+}
+
+/// Result of the Sturm-sequence check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SturmCheck {
+    /// Bound `b` (rad²/s²) just above the highest returned eigenvalue.
+    pub bound: f64,
+    /// Eigenvalues below `b` according to the inertia of `K − bM`.
+    pub count: usize,
+}
+
+/// Eigenpairs of `K φ = ω² M φ`, ascending, mass-normalised (`φᵀ M φ = 1`).
+#[derive(Debug, Clone)]
+pub struct ModalResult {
+    /// Eigenvalues `λ = ω²` (rad²/s²), ascending.
+    pub eigenvalues: Vec<f64>,
+    /// Mode shapes, one `Vec` of length n per mode.
+    pub modes: Vec<Vec<f64>>,
+    /// Relative residuals `‖Kφ − λMφ‖ / max(‖Kφ‖, |λ|‖Mφ‖, tiny)` per mode.
+    pub residuals: Vec<f64>,
+    /// Largest `|φᵢᵀ M φⱼ − δᵢⱼ|`.
+    pub orthogonality_error: f64,
+    /// The Sturm check, when it was run.
+    pub sturm: Option<SturmCheck>,
+    /// Work counters.
+    pub stats: ModalStats,
+}
+
+impl ModalResult {
+    /// Natural frequencies (Hz): `sign(λ)·√|λ| / 2π`, so rigid-body modes
+    /// show as values near zero (of either sign, at round-off level).
+    pub fn frequencies_hz(&self) -> Vec<f64> {
+        self.eigenvalues
+            .iter()
+            .map(|&l| l.signum() * l.abs().sqrt() / (2.0 * std::f64::consts::PI))
+            .collect()
+    }
+}
+
+/// Lowest `opts.modes` eigenpairs of `(K, M)`.
+///
+/// `K` symmetric positive semi-definite, `M` symmetric positive definite,
+/// both full symmetric storage of the same dimension.
+pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<ModalResult> {
+    let n = k.nrows();
+    if n == 0 {
+        return Err(CoreError::NoFreeDofs);
+    }
+    if k.ncols() != n || m.nrows() != n || m.ncols() != n {
+        return Err(CoreError::Dimension {
+            context: "solve_modes K and M",
+            expected: n,
+            got: m.nrows(),
+        });
+    }
+    if opts.modes == 0 {
+        return Err(CoreError::InvalidArgument("modes must be at least 1".into()));
+    }
+    if let Some(i) = k.values().iter().chain(m.values()).position(|v| !v.is_finite()) {
+        return Err(CoreError::NonFinite {
+            context: "K or M values",
+            index: i,
+        });
+    }
+    let dense = opts.dense.unwrap_or(n <= DENSE_LIMIT || opts.modes * 3 >= n);
+    let mut res = if dense {
+        dense_modes(k, m, opts.modes.min(n))?
+    } else {
+        lanczos_modes(k, m, opts)?
+    };
+    finish(k, m, &mut res);
+    Ok(res)
+}
+
+fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
+    let n = k.nrows();
+    let mut kx = vec![0.0; n];
+    let mut mx = vec![0.0; n];
+    res.residuals.clear();
+    let mut mphi: Vec<Vec<f64>> = Vec::with_capacity(res.modes.len());
+    for (phi, &lam) in res.modes.iter().zip(&res.eigenvalues) {
+        k.matvec(phi, &mut kx);
+        m.matvec(phi, &mut mx);
+        let nk = norm(&kx);
+        let nm = norm(&mx) * lam.abs();
+        let r: f64 = kx
+            .iter()
+            .zip(&mx)
+            .map(|(a, b)| (a - lam * b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let scale = nk.max(nm).max(f64::MIN_POSITIVE);
+        res.residuals.push(r / scale);
+        mphi.push(mx.clone());
+    }
+    let mut worst = 0.0f64;
+    for i in 0..res.modes.len() {
+        for j in 0..=i {
+            let d = dot(&res.modes[i], &mphi[j]) - if i == j { 1.0 } else { 0.0 };
+            worst = worst.max(d.abs());
+        }
+    }
+    res.orthogonality_error = worst;
+}
+
+/// Dense path: `M = L Lᵀ`, `C = L⁻¹ K L⁻ᵀ`, `C y = λ y`, `φ = L⁻ᵀ y`.
+pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalResult> {
+    let n = k.nrows();
+    let kd = Mat::<f64>::from_fn(n, n, |i, j| k.get(i, j));
+    let md = Mat::<f64>::from_fn(n, n, |i, j| m.get(i, j));
+    let llt = md.llt(Side::Lower).map_err(|e| CoreError::NotPositiveDefinite {
+        what: "the mass matrix",
+        detail: format!(": {e:?}"),
+    })?;
+    let l = llt.L();
+    // C = L^{-1} K L^{-T}: solve L X = K, then L C = X^T (C symmetric).
+    let mut x = kd.clone();
+    l.solve_lower_triangular_in_place(x.as_mut());
+    let mut c = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(c.as_mut());
+    let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let evd = c
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| CoreError::NotConverged {
+            method: "dense symmetric eigensolver",
+            iterations: 0,
+            detail: format!("{e:?}"),
+        })?;
+    let s = evd.S().column_vector();
+    let u = evd.U();
+    let want = modes.min(n);
+    let mut y = Mat::<f64>::from_fn(n, want, |i, j| u[(i, j)]);
+    l.transpose().solve_upper_triangular_in_place(y.as_mut());
+    let eigenvalues = (0..want).map(|j| s[j]).collect();
+    let modes_v = (0..want).map(|j| (0..n).map(|i| y[(i, j)]).collect()).collect();
+    Ok(ModalResult {
+        eigenvalues,
+        modes: modes_v,
+        residuals: Vec::new(),
+        orthogonality_error: 0.0,
+        sturm: None,
+        stats: ModalStats {
+            dense: true,
+            ..Default::default()
+        },
+    })
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    // four accumulators: vectorises and reduces round-off drift
+    let mut s = [0.0f64; 4];
+    let chunks = a.len() / 4;
+    for c in 0..chunks {
+        for l in 0..4 {
+            s[l] += a[4 * c + l] * b[4 * c + l];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for i in 4 * chunks..a.len() {
+        t += a[i] * b[i];
+    }
+    t
+}
+
+#[inline]
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// Deterministic SplitMix64 generator for start vectors.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
+/// The Lanczos state: basis V (M-orthonormal), MV and W = Op V.
+struct Basis {
+    v: Vec<Vec<f64>>,
+    mv: Vec<Vec<f64>>,
+    w: Vec<Vec<f64>>,
+}
+
+struct Locked {
+    x: Vec<Vec<f64>>,
+    mx: Vec<Vec<f64>>,
+    theta: Vec<f64>,
+}
+
+struct Op<'a> {
+    m: &'a CscMatrix,
+    chol: SparseCholesky,
+    applications: usize,
+}
+
+impl Op<'_> {
+    /// Returns (M x, Op x).
+    fn apply(&mut self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+        let mut mx = vec![0.0; x.len()];
+        self.m.matvec(x, &mut mx);
+        let mut y = mx.clone();
+        self.chol.solve_vec(&mut y)?;
+        self.applications += 1;
+        Ok((mx, y))
+    }
+}
+
+/// M-orthogonalise `x` against the locked vectors and the basis (classical
+/// Gram–Schmidt, applied twice: "twice is enough", Giraud et al. 2005).
+/// Returns the M-norm of the result and its M-product.
+fn orthogonalize(x: &mut [f64], m: &CscMatrix, locked: &Locked, basis: &Basis) -> (f64, Vec<f64>) {
+    for _ in 0..2 {
+        let cl: Vec<f64> = locked.mx.iter().map(|mx| dot(mx, x)).collect();
+        for (c, xv) in cl.iter().zip(&locked.x) {
+            axpy(-c, xv, x);
+        }
+        let cb: Vec<f64> = basis.mv.iter().map(|mv| dot(mv, x)).collect();
+        for (c, v) in cb.iter().zip(&basis.v) {
+            axpy(-c, v, x);
+        }
+    }
+    let mut mx = vec![0.0; x.len()];
+    m.matvec(x, &mut mx);
+    let nrm = dot(x, &mx).max(0.0).sqrt();
+    (nrm, mx)
+}
+
+fn default_shift(k: &CscMatrix, m: &CscMatrix) -> f64 {
+    let dk: f64 = k.diag().iter().map(|v| v.abs()).sum();
+    let dm: f64 = m.diag().iter().map(|v| v.abs()).sum();
+    if dm > 0.0 && dk > 0.0 {
+        -1e-6 * dk / dm
+    } else {
+        -1.0
+    }
+}
+
+fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<ModalResult> {
+    let n = k.nrows();
+    let sigma = opts.shift.unwrap_or_else(|| default_shift(k, m));
+    if sigma >= 0.0 || !sigma.is_finite() {
+        return Err(CoreError::InvalidArgument(format!(
+            "the shift must be negative and finite, got {sigma}"
+        )));
+    }
+    let nev = opts.modes.min(n);
+    let p = opts.block.clamp(1, 8);
+    // a few guard pairs beyond the wanted ones so a cluster straddling the
+    // cut is resolved before the Sturm check
+    let target = (nev + nev.div_ceil(4).max(2)).min(n);
+    let ncv = (2 * target + p).max(target + 20).min(n);
+
+    let shifted = k.lin_comb(1.0, m, -sigma)?;
+    let chol = SparseCholesky::new(
+        &shifted,
+        "K − σM (is M positive definite? are there mechanisms?)",
+    )?;
+    let mut op = Op {
+        m,
+        chol,
+        applications: 0,
+    };
+    let mut rng = SplitMix(opts.seed);
+    let mut locked = Locked {
+        x: Vec::new(),
+        mx: Vec::new(),
+        theta: Vec::new(),
+    };
+    let mut basis = Basis {
+        v: Vec::new(),
+        mv: Vec::new(),
+        w: Vec::new(),
+    };
+    // projected matrix T = Vᵀ M W, square, row-major
+    let mut t: Vec<Vec<f64>> = Vec::new();
+    // candidates to expand with before the block-Krylov continuation
+    let mut pending: Vec<Vec<f64>> = Vec::new();
+    let mut restarts = 0usize;
+    let mut factorizations = 1usize;
+    let mut sturm: Option<SturmCheck> = None;
+    let mut worst_residual = f64::INFINITY;
+
+    loop {
+        // --- expand the basis (block Krylov of block size p, with full
+        // re-orthogonalisation) up to ncv vectors
+        let cap = ncv.min(n - locked.x.len());
+        while basis.v.len() < cap {
+            let j = basis.v.len();
+            let mut x = match pending.pop() {
+                Some(x) => x,
+                None if j >= p => basis.w[j - p].clone(),
+                None => random_vector(&mut rng, n),
+            };
+            let before = norm_m(&x, m).max(f64::MIN_POSITIVE);
+            let (mut nrm, mut mx) = orthogonalize(&mut x, m, &locked, &basis);
+            if !(nrm > 1e-10 * before) {
+                // the candidate lies in the current space: take a random one
+                x = random_vector(&mut rng, n);
+                (nrm, mx) = orthogonalize(&mut x, m, &locked, &basis);
+                if !(nrm > 0.0) {
+                    break;
+                }
+            }
+            for (xi, mi) in x.iter_mut().zip(mx.iter_mut()) {
+                *xi /= nrm;
+                *mi /= nrm;
+            }
+            let (_, w) = op.apply(&x)?;
+            let mut col: Vec<f64> = basis.mv.iter().map(|mv| dot(mv, &w)).collect();
+            col.push(dot(&mx, &w));
+            for (i, row) in t.iter_mut().enumerate() {
+                row.push(col[i]);
+            }
+            t.push(col);
+            basis.v.push(x);
+            basis.mv.push(mx);
+            basis.w.push(w);
+        }
+        let mb = basis.v.len();
+        if mb == 0 {
+            break;
+        }
+        // --- Rayleigh–Ritz on the symmetrised T
+        let tm = Mat::<f64>::from_fn(mb, mb, |i, j| 0.5 * (t[i][j] + t[j][i]));
+        let evd = tm
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| CoreError::NotConverged {
+                method: "projected eigenproblem in Lanczos",
+                iterations: restarts,
+                detail: format!("{e:?}"),
+            })?;
+        let s = evd.S().column_vector();
+        let u = evd.U();
+        let combine = |idx: usize, src: &[Vec<f64>]| -> Vec<f64> {
+            let mut out = vec![0.0; n];
+            for (i, col) in src.iter().enumerate() {
+                let c = u[(i, idx)];
+                if c != 0.0 {
+                    axpy(c, col, &mut out);
+                }
+            }
+            out
+        };
+        let still_wanted = target.saturating_sub(locked.x.len());
+        let n_keep = (still_wanted + (mb.saturating_sub(still_wanted)) / 2).clamp(1, mb.max(1));
+        let mut kept: Vec<(f64, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+        let mut residual_dirs: Vec<Vec<f64>> = Vec::new();
+        worst_residual = 0.0;
+        // descending θ (lowest λ first)
+        for (rank, idx) in (0..mb).rev().enumerate() {
+            if kept.len() >= n_keep {
+                break;
+            }
+            let theta = s[idx];
+            if !(theta > 0.0) {
+                continue;
+            }
+            let uvec = combine(idx, &basis.v);
+            let wvec = combine(idx, &basis.w);
+            let r: Vec<f64> = wvec.iter().zip(&uvec).map(|(w, u)| w - theta * u).collect();
+            let rel = norm_m(&r, m) / theta;
+            if rank < still_wanted {
+                worst_residual = worst_residual.max(rel);
+            }
+            if rel <= opts.tol && rank < still_wanted + p {
+                let mut mu = vec![0.0; n];
+                m.matvec(&uvec, &mut mu);
+                locked.x.push(uvec);
+                locked.mx.push(mu);
+                locked.theta.push(theta);
+            } else {
+                if residual_dirs.len() < p {
+                    residual_dirs.push(r);
+                }
+                let muvec = combine(idx, &basis.mv);
+                kept.push((theta, uvec, muvec, wvec));
+            }
+        }
+
+        let mut extra_random = 0usize;
+        if locked.x.len() >= target {
+            let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
+            lams.sort_by(f64::total_cmp);
+            if !opts.sturm_check {
+                break;
+            }
+            // --- Sturm check on the nev lowest
+            let top = lams[nev - 1];
+            let bound = top + (1e-5 * top.abs()).max(1e-3 * sigma.abs());
+            factorizations += 1;
+            let count = sturm_count(k, m, bound)?;
+            let ours = lams.iter().filter(|&&l| l < bound).count();
+            sturm = Some(SturmCheck { bound, count });
+            if count == ours {
+                break;
+            }
+            if count < ours {
+                return Err(CoreError::InvalidArgument(format!(
+                    "Sturm count {count} below {bound:.6e} rad²/s² is smaller than the {ours} \
+                     eigenvalues found: K or M is not symmetric positive (semi-)definite"
+                )));
+            }
+            if restarts >= opts.max_restarts {
+                return Err(CoreError::MissedModes {
+                    expected: count,
+                    found: ours,
+                    bound_hz: bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                });
+            }
+            // modes are missing (repeated eigenvalues whose second copy the
+            // Krylov space lacks): widen the search with random vectors
+            extra_random = (count - ours).min(8);
+        }
+        if restarts >= opts.max_restarts {
+            return Err(CoreError::NotConverged {
+                method: "thick-restart Lanczos",
+                iterations: restarts,
+                detail: format!(
+                    "{} of {} wanted pairs converged; worst relative residual {:.3e} (tol {:.1e})",
+                    locked.x.len().min(nev),
+                    nev,
+                    worst_residual,
+                    opts.tol
+                ),
+            });
+        }
+        // --- thick restart: keep the best unconverged Ritz vectors; the
+        // block residual directions continue the Krylov sequence
+        restarts += 1;
+        basis = Basis {
+            v: Vec::with_capacity(ncv),
+            mv: Vec::with_capacity(ncv),
+            w: Vec::with_capacity(ncv),
+        };
+        for (_, uv, muv, wv) in kept {
+            basis.v.push(uv);
+            basis.mv.push(muv);
+            basis.w.push(wv);
+        }
+        let kb = basis.v.len();
+        t = (0..kb)
+            .map(|i| (0..kb).map(|j| dot(&basis.mv[i], &basis.w[j])).collect())
+            .collect();
+        pending.clear();
+        for _ in 0..extra_random {
+            pending.push(random_vector(&mut rng, n));
+        }
+        // pop order: residuals first (best Ritz vector's first), then randoms
+        residual_dirs.reverse();
+        pending.extend(residual_dirs);
+        if locked.x.len() >= n {
+            break;
+        }
+    }
+
+    if locked.x.len() < nev {
+        return Err(CoreError::NotConverged {
+            method: "thick-restart Lanczos",
+            iterations: restarts,
+            detail: format!(
+                "{} of {nev} wanted pairs converged; worst relative residual {worst_residual:.3e}",
+                locked.x.len()
+            ),
+        });
+    }
+    let mut pairs: Vec<(f64, Vec<f64>)> = locked
+        .theta
+        .iter()
+        .zip(locked.x)
+        .map(|(th, x)| (sigma + 1.0 / th, x))
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pairs.truncate(nev);
+    let (eigenvalues, modes): (Vec<f64>, Vec<Vec<f64>>) = pairs.into_iter().unzip();
+    Ok(ModalResult {
+        eigenvalues,
+        modes,
+        residuals: Vec::new(),
+        orthogonality_error: 0.0,
+        sturm,
+        stats: ModalStats {
+            factorizations,
+            operator_applications: op.applications,
+            restarts,
+            dense: false,
+        },
+    })
+}
+
+fn random_vector(rng: &mut SplitMix, n: usize) -> Vec<f64> {
+    (0..n).map(|_| rng.next_f64()).collect()
+}
+
+fn norm_m(x: &[f64], m: &CscMatrix) -> f64 {
+    m.quad(x, x).max(0.0).sqrt()
+}

@@ -150,7 +150,12 @@ impl Assembler {
     }
 
     /// Refill the values of `out` (which must have this plan's pattern).
-    pub fn refill(&self, elements: &[&dyn Element], kind: MatrixKind, out: &mut CscMatrix) -> Result<()> {
+    pub fn refill(
+        &self,
+        elements: &[&dyn Element],
+        kind: MatrixKind,
+        out: &mut CscMatrix,
+    ) -> Result<()> {
         if elements.len() != self.scatter.len() {
             return Err(CoreError::Dimension {
                 context: "Assembler::refill elements",
@@ -193,7 +198,13 @@ impl Assembler {
     /// Add `scale ·` an element-local matrix (column-major, of element `ie`)
     /// into a value array with this plan's pattern. Use it to update only
     /// the time-varying elements.
-    pub fn scatter_add(&self, ie: usize, local: &[f64], scale: f64, values: &mut [f64]) -> Result<()> {
+    pub fn scatter_add(
+        &self,
+        ie: usize,
+        local: &[f64],
+        scale: f64,
+        values: &mut [f64],
+    ) -> Result<()> {
         let s = self.scatter.get(ie).ok_or(CoreError::Dimension {
             context: "Assembler::scatter_add element index",
             expected: self.scatter.len(),

@@ -19,7 +19,10 @@
 //!   [`SecondOrderSystem`], finished by their crates' issues.
 //!
 //! Units are SI throughout (m, kg, s, N, rad).
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod assembly;
 pub mod dof;

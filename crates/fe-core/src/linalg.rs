@@ -198,9 +198,10 @@ pub fn negative_eigenvalue_count(a: &CscMatrix) -> Result<usize> {
             }
         }
         SymbolicCholeskyRaw::Supernodal(s) => {
-            let sn = faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef::<usize, f64>::new(
-                s, &values,
-            );
+            let sn =
+                faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef::<usize, f64>::new(
+                    s, &values,
+                );
             for k in 0..s.n_supernodes() {
                 let node = sn.supernode(k);
                 let v = node.val();
@@ -302,10 +303,15 @@ mod tests {
                 let a = laplacian(n, shift);
                 let expected = (1..=n)
                     .filter(|&k| {
-                        2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < shift
+                        2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos()
+                            < shift
                     })
                     .count();
-                assert_eq!(negative_eigenvalue_count(&a).unwrap(), expected, "n={n} shift={shift}");
+                assert_eq!(
+                    negative_eigenvalue_count(&a).unwrap(),
+                    expected,
+                    "n={n} shift={shift}"
+                );
             }
         }
     }

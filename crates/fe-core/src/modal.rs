@@ -158,15 +158,24 @@ pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<
         });
     }
     if opts.modes == 0 {
-        return Err(CoreError::InvalidArgument("modes must be at least 1".into()));
+        return Err(CoreError::InvalidArgument(
+            "modes must be at least 1".into(),
+        ));
     }
-    if let Some(i) = k.values().iter().chain(m.values()).position(|v| !v.is_finite()) {
+    if let Some(i) = k
+        .values()
+        .iter()
+        .chain(m.values())
+        .position(|v| !v.is_finite())
+    {
         return Err(CoreError::NonFinite {
             context: "K or M values",
             index: i,
         });
     }
-    let dense = opts.dense.unwrap_or(n <= DENSE_LIMIT || opts.modes * 3 >= n);
+    let dense = opts
+        .dense
+        .unwrap_or(n <= DENSE_LIMIT || opts.modes * 3 >= n);
     let mut res = if dense {
         dense_modes(k, m, opts.modes.min(n))?
     } else {
@@ -212,10 +221,12 @@ pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalRe
     let n = k.nrows();
     let kd = Mat::<f64>::from_fn(n, n, |i, j| k.get(i, j));
     let md = Mat::<f64>::from_fn(n, n, |i, j| m.get(i, j));
-    let llt = md.llt(Side::Lower).map_err(|e| CoreError::NotPositiveDefinite {
-        what: "the mass matrix",
-        detail: format!(": {e:?}"),
-    })?;
+    let llt = md
+        .llt(Side::Lower)
+        .map_err(|e| CoreError::NotPositiveDefinite {
+            what: "the mass matrix",
+            detail: format!(": {e:?}"),
+        })?;
     let l = llt.L();
     // C = L^{-1} K L^{-T}: solve L X = K, then L C = X^T (C symmetric).
     let mut x = kd.clone();
@@ -236,7 +247,9 @@ pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalRe
     let mut y = Mat::<f64>::from_fn(n, want, |i, j| u[(i, j)]);
     l.transpose().solve_upper_triangular_in_place(y.as_mut());
     let eigenvalues = (0..want).map(|j| s[j]).collect();
-    let modes_v = (0..want).map(|j| (0..n).map(|i| y[(i, j)]).collect()).collect();
+    let modes_v = (0..want)
+        .map(|j| (0..n).map(|i| y[(i, j)]).collect())
+        .collect();
     Ok(ModalResult {
         eigenvalues,
         modes: modes_v,

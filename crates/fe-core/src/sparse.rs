@@ -69,7 +69,11 @@ impl CscMatrix {
     }
 
     /// Build from `(row, col, value)` triplets; duplicates are summed.
-    pub fn from_triplets(nrows: usize, ncols: usize, triplets: &[(usize, usize, f64)]) -> Result<Self> {
+    pub fn from_triplets(
+        nrows: usize,
+        ncols: usize,
+        triplets: &[(usize, usize, f64)],
+    ) -> Result<Self> {
         let mut t: Vec<(usize, usize, f64)> = triplets.to_vec();
         for &(r, c, v) in &t {
             if r >= nrows || c >= ncols {
@@ -233,7 +237,9 @@ impl CscMatrix {
 
     /// Diagonal entries (square matrices).
     pub fn diag(&self) -> Vec<f64> {
-        (0..self.nrows.min(self.ncols)).map(|i| self.get(i, i)).collect()
+        (0..self.nrows.min(self.ncols))
+            .map(|i| self.get(i, i))
+            .collect()
     }
 
     /// `a·self + b·other` on the union of both patterns.
@@ -360,8 +366,9 @@ mod tests {
 
     #[test]
     fn triplets_sum_and_matvec() {
-        let a = CscMatrix::from_triplets(2, 2, &[(0, 0, 1.0), (1, 0, 2.0), (0, 0, 1.0), (1, 1, 3.0)])
-            .unwrap();
+        let a =
+            CscMatrix::from_triplets(2, 2, &[(0, 0, 1.0), (1, 0, 2.0), (0, 0, 1.0), (1, 1, 3.0)])
+                .unwrap();
         assert_eq!(a.nnz(), 3);
         assert_eq!(a.get(0, 0), 2.0);
         let mut y = [0.0; 2];

@@ -1,0 +1,407 @@
+//! The 12-entry mesh coupling vector `α` (physics.md §1.1–1.4).
+//!
+//! One mesh is one spring along the unit contact normal `n` at the pitch
+//! point `P` in the common mid-plane of the face widths. With the 12 DOFs
+//! `q = [u_i; θ_i; u_j; θ_j]` (node-major, `ux uy uz θx θy θz` per node,
+//! global axes) the mesh deflection (approach, compression positive) is
+//! `δ = αᵀ q + e(t)` with
+//! `α = [n; ρ_i × n; −n; −ρ_j × n]`, `ρ = P − O` (the `θx`, `θy` entries of
+//! the cross products are the paper's gear-swing/tilting terms).
+//!
+//! Construction (physics.md §1.2), for gear axes parallel to the unit axis `a`
+//! (the paper: `a = +z`):
+//! 1. `e_c` = unit radial vector of gear i toward `P` (external: `O_i → O_j`;
+//!    internal, j = ring: `O_j → O_i`);
+//! 2. `P = O_i + r_i e_c`, `e_τ = a × e_c`;
+//! 3. `φ = acos(r_bi / r_i)` (operating transverse pressure angle);
+//! 4. transverse line of action `e_t = κ cos φ e_τ + sin φ e_c` (force of i on j);
+//! 5. `n = cos β_p e_t + σ sin β_p a` with `σ = −H_i κ`, `β_p` the projection
+//!    helix angle: the exact base helix angle `β_b` by default, or the
+//!    reference `β` to reproduce the paper's Eqs. 1, 5, 8 ([`HelixProjection`]).
+//!
+//! Flank sign `κ` ([`Flank`]): `κ = −sign(M_z)` with `M_z` the torque the mesh
+//! force exerts on gear i about `a` (physics.md §11); `κ = +1` is the line of
+//! action a counter-clockwise-*driving* gear i loads. Paper gearbox (carrier
+//! driven CCW about +z, ring fixed): sun–planet (i = sun) −1, planet–ring
+//! (i = planet) +1, gear 1–gear 2 (i = gear 1) +1, gear 3–gear 4 (i = gear 3) −1.
+//!
+//! Internal meshes ([`MeshKind`]): with the ring represented by a
+//! translational **pitch node located at `P`** (the paper), the ring block is
+//! `[−n; 0]`; with a rigid ring node at the ring centre, `ρ_j = P − O_r`.
+
+use crate::error::{GearError, Result};
+use crate::geometry::Hand;
+
+/// Which kind of mesh and how the second body is represented.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshKind {
+    /// Two external gears, both 6-DOF nodes at their centres (mid-face).
+    External,
+    /// Gear i = planet (node at its centre), j = ring pitch node located at
+    /// the pitch point `P` (paper, Eq. 5/8): ring block `[−n; 0]`.
+    InternalPitchNode,
+    /// Gear i = planet, j = rigid ring with its node at the ring centre.
+    InternalRigidRing,
+}
+
+impl MeshKind {
+    /// Whether the mesh is internal.
+    pub fn is_internal(self) -> bool {
+        !matches!(self, MeshKind::External)
+    }
+}
+
+/// Helix angle used to project the contact normal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HelixProjection {
+    /// Exact base helix angle `β_b` (true involute-helicoid normal). Default.
+    #[default]
+    BaseHelix,
+    /// Reference helix angle `β`, as in the paper's Eqs. 1, 5, 8.
+    ReferenceHelix,
+}
+
+/// Flank sign `κ` (the paper's `sgn₁` when gear i drives).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flank {
+    /// `κ = +1`.
+    Positive,
+    /// `κ = −1`.
+    Negative,
+}
+
+impl Flank {
+    /// `±1`.
+    pub fn sign(self) -> f64 {
+        match self {
+            Flank::Positive => 1.0,
+            Flank::Negative => -1.0,
+        }
+    }
+
+    /// The other flank.
+    pub fn flipped(self) -> Flank {
+        match self {
+            Flank::Positive => Flank::Negative,
+            Flank::Negative => Flank::Positive,
+        }
+    }
+}
+
+/// Geometric input of one mesh (plain data, SI units, global axes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshLayout {
+    /// Kind of mesh / representation of body j.
+    pub kind: MeshKind,
+    /// Centre of gear i in the mid-plane of the face width (m).
+    pub centre_i_m: [f64; 3],
+    /// Centre of gear j (ring centre for internal meshes) in the same mid-plane (m).
+    pub centre_j_m: [f64; 3],
+    /// Unit direction of both gear axes (–), `[0, 0, 1]` in the paper.
+    pub axis: [f64; 3],
+    /// Operating pitch radius of gear i (m).
+    pub pitch_radius_i_m: f64,
+    /// Base radius of gear i (m).
+    pub base_radius_i_m: f64,
+    /// Base radius of gear j (m).
+    pub base_radius_j_m: f64,
+    /// Flank sign `κ`.
+    pub flank: Flank,
+    /// Helix hand of gear i.
+    pub hand_i: Hand,
+    /// Helix angle used in the projection (rad): `β_b` for
+    /// [`HelixProjection::BaseHelix`], `β` for [`HelixProjection::ReferenceHelix`].
+    pub projection_helix_angle_rad: f64,
+}
+
+/// The mesh vector and the geometric quantities behind it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshVector {
+    /// `α` (12 entries; first 6 for node i, last 6 for node j). Translational
+    /// entries are dimensionless, rotational ones in m.
+    pub alpha: [f64; 12],
+    /// Pitch point `P` (m); the ring pitch node of
+    /// [`MeshKind::InternalPitchNode`] must sit here.
+    pub pitch_point_m: [f64; 3],
+    /// Unit contact normal `n` (force of i on j).
+    pub normal: [f64; 3],
+    /// Unit transverse line of action `e_t`.
+    pub line_of_action: [f64; 3],
+    /// Paper's angle `ψ = atan2(e_t·x, e_t·y)` of the line of action from +y (rad),
+    /// meaningful for `axis = +z`.
+    pub psi_rad: f64,
+    /// Operating transverse pressure angle `φ` (rad).
+    pub pressure_angle_rad: f64,
+}
+
+#[inline]
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+#[inline]
+fn scale(s: f64, a: [f64; 3]) -> [f64; 3] {
+    [s * a[0], s * a[1], s * a[2]]
+}
+#[inline]
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// Compute `α` for `layout` (physics.md §1.2). `mesh` is the element id used
+/// in error messages. Allocation-free (≈ 40 flops + one `acos`, `sin_cos`).
+///
+/// Errors: non-positive or inconsistent radii (`r_b,i ≥ r_i`), zero axis,
+/// centres not in one plane normal to the axis, or a centre distance that
+/// does not match `r_i ± r_j` with `r_j = r_bj / cos φ` (relative 1e-6).
+pub fn mesh_vector(layout: &MeshLayout, mesh: usize) -> Result<MeshVector> {
+    let err = |reason: String| GearError::Layout { mesh, reason };
+    let l = layout;
+    let an = norm(l.axis);
+    if !(an.is_finite() && an > 0.0) {
+        return Err(err(format!("axis {:?} has no direction", l.axis)));
+    }
+    let a = scale(1.0 / an, l.axis);
+    if !(l.pitch_radius_i_m > 0.0 && l.base_radius_i_m > 0.0 && l.base_radius_j_m > 0.0) {
+        return Err(err(format!(
+            "radii must be > 0 (r_i = {}, r_bi = {}, r_bj = {})",
+            l.pitch_radius_i_m, l.base_radius_i_m, l.base_radius_j_m
+        )));
+    }
+    if l.base_radius_i_m >= l.pitch_radius_i_m {
+        return Err(err(format!(
+            "base radius {} m must be smaller than the pitch radius {} m",
+            l.base_radius_i_m, l.pitch_radius_i_m
+        )));
+    }
+    let d = sub(l.centre_j_m, l.centre_i_m);
+    let dist = norm(d);
+    if dist.is_nan() || dist <= 0.0 {
+        return Err(err("the two centres coincide".into()));
+    }
+    if dot(d, a).abs() > 1e-9 * dist.max(1.0) {
+        return Err(err(format!(
+            "centres are not in one plane normal to the axis (axial offset {} m)",
+            dot(d, a)
+        )));
+    }
+    let phi = (l.base_radius_i_m / l.pitch_radius_i_m).acos();
+    let r_j = l.base_radius_j_m / phi.cos();
+    let expected = match l.kind {
+        MeshKind::External => l.pitch_radius_i_m + r_j,
+        _ => r_j - l.pitch_radius_i_m,
+    };
+    if (dist - expected).abs() > 1e-6 * expected.abs().max(1e-3) {
+        return Err(err(format!(
+            "centre distance {dist} m does not match the radii ({expected} m expected)"
+        )));
+    }
+    let ec = match l.kind {
+        MeshKind::External => scale(1.0 / dist, d),
+        _ => scale(-1.0 / dist, d),
+    };
+    let p = [
+        l.centre_i_m[0] + l.pitch_radius_i_m * ec[0],
+        l.centre_i_m[1] + l.pitch_radius_i_m * ec[1],
+        l.centre_i_m[2] + l.pitch_radius_i_m * ec[2],
+    ];
+    let etau = cross(a, ec);
+    let kappa = l.flank.sign();
+    let (sp, cp) = phi.sin_cos();
+    let et = [
+        kappa * cp * etau[0] + sp * ec[0],
+        kappa * cp * etau[1] + sp * ec[1],
+        kappa * cp * etau[2] + sp * ec[2],
+    ];
+    let sigma = -l.hand_i.sign() * kappa;
+    let (sb, cb) = l.projection_helix_angle_rad.sin_cos();
+    let n = [
+        cb * et[0] + sigma * sb * a[0],
+        cb * et[1] + sigma * sb * a[1],
+        cb * et[2] + sigma * sb * a[2],
+    ];
+    let rho_i = sub(p, l.centre_i_m);
+    let mi = cross(rho_i, n);
+    let mj = match l.kind {
+        MeshKind::InternalPitchNode => [0.0; 3],
+        _ => cross(sub(p, l.centre_j_m), n),
+    };
+    let alpha = [
+        n[0], n[1], n[2], mi[0], mi[1], mi[2], -n[0], -n[1], -n[2], -mj[0], -mj[1], -mj[2],
+    ];
+    Ok(MeshVector {
+        alpha,
+        pitch_point_m: p,
+        normal: n,
+        line_of_action: et,
+        psi_rad: et[0].atan2(et[1]),
+        pressure_angle_rad: phi,
+    })
+}
+
+/// Paper's Eq. 2: angle `ψ` of the line of action from +y, from the
+/// operating pressure angle `φ`, the angle `α_ij` (from +x) of the line from
+/// gear i's centre to the pitch point, and `sgn₁ = κ` (physics.md §1.3).
+pub fn psi_eq2(phi_rad: f64, alpha_ij_rad: f64, flank: Flank) -> f64 {
+    match flank {
+        Flank::Positive => phi_rad - alpha_ij_rad,
+        Flank::Negative => std::f64::consts::PI - phi_rad - alpha_ij_rad,
+    }
+}
+
+/// The paper's scalar form of `α` (Eq. 8 with the signs reconstructed in
+/// physics.md §1.3/1.4), for axes along +z. `beta_rad` is the projection
+/// helix angle magnitude, `hand_i` gives `sgn₂`, `l₁ = r_bi tan φ tan β`,
+/// `l₂ = r_bj tan φ tan β`. `internal` selects the pitch-node ring form
+/// (ring block `[−c_β sin ψ, −c_β cos ψ, sgn₁ s_β, 0, 0, 0]`).
+/// Equals [`mesh_vector`] to round-off (tested); kept as documentation and
+/// cross-check of the paper's equations.
+pub fn alpha_paper_form(
+    psi_rad: f64,
+    flank: Flank,
+    hand_i: Hand,
+    beta_rad: f64,
+    base_radius_i_m: f64,
+    base_radius_j_m: f64,
+    phi_rad: f64,
+    internal: bool,
+) -> [f64; 12] {
+    let sgn1 = flank.sign();
+    let sgn2 = hand_i.sign();
+    let sb = sgn2 * beta_rad.abs().sin();
+    let cb = beta_rad.cos();
+    let l1 = base_radius_i_m * phi_rad.tan() * beta_rad.abs().tan();
+    let l2 = base_radius_j_m * phi_rad.tan() * beta_rad.abs().tan();
+    let (s, c) = psi_rad.sin_cos();
+    let g = sgn1 * sgn2;
+    let rbi = base_radius_i_m;
+    let rbj = base_radius_j_m;
+    let mut out = [
+        cb * s,
+        cb * c,
+        -sgn1 * sb,
+        rbi * s * sb - g * l1 * c * cb,
+        rbi * c * sb + g * l1 * s * cb,
+        sgn1 * rbi * cb,
+        -cb * s,
+        -cb * c,
+        sgn1 * sb,
+        rbj * s * sb - g * l2 * c * cb,
+        rbj * c * sb + g * l2 * s * cb,
+        sgn1 * rbj * cb,
+    ];
+    if internal {
+        out[9] = 0.0;
+        out[10] = 0.0;
+        out[11] = 0.0;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layout(kind: MeshKind, flank: Flank, hand: Hand, ang: f64) -> MeshLayout {
+        let (rb_i, rb_j, phi) = (0.5, 0.15, 21.17f64.to_radians());
+        let (r_i, r_j) = (rb_i / phi.cos(), rb_j / phi.cos());
+        let dist = match kind {
+            MeshKind::External => r_i + r_j,
+            _ => r_j - r_i,
+        };
+        let (rb_i, rb_j, r_i) = match kind {
+            MeshKind::External => (rb_i, rb_j, r_i),
+            _ => (rb_j, rb_i, r_j), // planet smaller than ring
+        };
+        let dist = if kind == MeshKind::External {
+            dist
+        } else {
+            -dist
+        };
+        MeshLayout {
+            kind,
+            centre_i_m: [0.0, 0.0, 0.0],
+            centre_j_m: [dist * ang.cos(), dist * ang.sin(), 0.0],
+            axis: [0.0, 0.0, 1.0],
+            pitch_radius_i_m: r_i,
+            base_radius_i_m: rb_i,
+            base_radius_j_m: rb_j,
+            flank,
+            hand_i: hand,
+            projection_helix_angle_rad: 20f64.to_radians(),
+        }
+    }
+
+    #[test]
+    fn vector_equals_paper_scalar_form() {
+        for kind in [MeshKind::External, MeshKind::InternalPitchNode] {
+            for flank in [Flank::Positive, Flank::Negative] {
+                for hand in [Hand::Right, Hand::Left] {
+                    for ang in [0.0, 0.6, 2.0, 3.5, -1.0] {
+                        let l = layout(kind, flank, hand, ang);
+                        let v = mesh_vector(&l, 0).unwrap();
+                        let p = v.pitch_point_m;
+                        let alpha_ij = (p[1] - l.centre_i_m[1]).atan2(p[0] - l.centre_i_m[0]);
+                        let psi = psi_eq2(v.pressure_angle_rad, alpha_ij, flank);
+                        let s = alpha_paper_form(
+                            psi,
+                            flank,
+                            hand,
+                            l.projection_helix_angle_rad,
+                            l.base_radius_i_m,
+                            l.base_radius_j_m,
+                            v.pressure_angle_rad,
+                            kind.is_internal(),
+                        );
+                        for k in 0..12 {
+                            assert!(
+                                (s[k] - v.alpha[k]).abs() < 1e-13,
+                                "{kind:?} {flank:?} {hand:?} {ang}: entry {k}: {} vs {}",
+                                s[k],
+                                v.alpha[k]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn normal_is_unit_and_tangent_distance() {
+        let l = layout(MeshKind::External, Flank::Positive, Hand::Left, 0.3);
+        let v = mesh_vector(&l, 0).unwrap();
+        assert!((norm(v.normal) - 1.0).abs() < 1e-14);
+        // P − T_i = r_bi tan φ e_t (physics.md §1.2 step 5)
+        let rho = sub(v.pitch_point_m, l.centre_i_m);
+        let s_i = dot(rho, v.line_of_action);
+        assert!((s_i - l.base_radius_i_m * v.pressure_angle_rad.tan()).abs() < 1e-13);
+    }
+
+    #[test]
+    fn rejects_bad_layouts() {
+        let mut l = layout(MeshKind::External, Flank::Positive, Hand::Left, 0.3);
+        l.centre_j_m[2] = 0.1;
+        assert!(matches!(
+            mesh_vector(&l, 7),
+            Err(GearError::Layout { mesh: 7, .. })
+        ));
+        let mut l = layout(MeshKind::External, Flank::Positive, Hand::Left, 0.3);
+        l.centre_j_m[0] *= 1.01;
+        assert!(mesh_vector(&l, 0).is_err());
+        let mut l = layout(MeshKind::External, Flank::Positive, Hand::Left, 0.3);
+        l.base_radius_i_m = 2.0;
+        assert!(mesh_vector(&l, 0).is_err());
+    }
+}

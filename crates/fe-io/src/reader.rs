@@ -1,0 +1,1362 @@
+//! The `.inp` reader: one pass over the lines into a [`Mesh`], then the
+//! checks of [`crate::check`].
+//!
+//! Grammar (Abaqus Keywords Reference, "Input syntax rules"; CalculiX
+//! User's Manual §6 "Input deck format"): a line starting with `**` is a
+//! comment; a line starting with `*` is a keyword line `*NAME, KEY=VALUE, FLAG`
+//! (case-insensitive, a trailing comma continues the parameters on the next
+//! line); any other non-blank line is a comma-separated data line of the
+//! last keyword.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use fe_core::dof::Dof;
+use fe_core::mesh::{BeamShape, ElementBlock, ElementType, Mesh, Section, SourceLoc, Step};
+
+use crate::error::{InpError, Warning, show};
+
+/// Maximum nesting depth of `*INCLUDE` files (guards against include cycles).
+pub const MAX_INCLUDE_DEPTH: usize = 16;
+
+/// Maximum number of ids one `GENERATE` data line may produce (guards
+/// against a typo such as `1, 1000000000000` exhausting memory).
+pub const MAX_GENERATE: u64 = 10_000_000;
+
+/// Shear coefficient assumed for `*BEAM GENERAL SECTION` when `KY=`/`KZ=`
+/// are not given (5/6, the rectangle value; Cowper 1966). A warning is issued.
+pub const DEFAULT_GENERAL_SHEAR_COEFFICIENT: f64 = 5.0 / 6.0;
+
+/// What the reader returns: the mesh and its non-fatal remarks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadResult {
+    /// The mesh, in canonical form (see [`crate::canonicalize`]).
+    pub mesh: Mesh,
+    /// Skipped keywords, ignored lines and assumptions, each with file:line.
+    pub warnings: Vec<Warning>,
+}
+
+/// Read and check an `.inp` file. `*INCLUDE, INPUT=` paths are relative to
+/// the including file.
+pub fn read_inp(path: impl AsRef<Path>) -> Result<ReadResult, InpError> {
+    let path = path.as_ref();
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| InpError::Io {
+        loc: SourceLoc {
+            file: name.clone(),
+            line: 0,
+        },
+        action: "read",
+        path: name.clone(),
+        source,
+    })?;
+    parse_inp_bytes(&bytes, &name)
+}
+
+/// Parse `.inp` bytes (checked to be UTF-8 text first). `file_name` is used
+/// in messages and as the base for `*INCLUDE` paths.
+pub fn parse_inp_bytes(bytes: &[u8], file_name: &str) -> Result<ReadResult, InpError> {
+    let text = to_text(bytes, file_name)?;
+    parse_inp(text, file_name)
+}
+
+/// Parse `.inp` text. `file_name` is used in messages and as the base for
+/// `*INCLUDE` paths.
+pub fn parse_inp(text: &str, file_name: &str) -> Result<ReadResult, InpError> {
+    let mut p = Parser::new();
+    let file = p.add_file(file_name);
+    let dir = Path::new(file_name).parent().map(Path::to_path_buf);
+    let last = p.feed(text, file, dir.as_deref(), 0)?;
+    p.finish_ctx()?;
+    p.finish(last)
+}
+
+fn to_text<'a>(bytes: &'a [u8], file_name: &str) -> Result<&'a str, InpError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        InpError::NotText {
+            loc: SourceLoc {
+                file: file_name.to_string(),
+                line,
+            },
+            message: format!("invalid UTF-8 byte 0x{:02x} (binary file?)", bytes[at]),
+        }
+    })
+}
+
+/// Compact location used while parsing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Loc {
+    pub(crate) file: u32,
+    pub(crate) line: u32,
+}
+
+/// A set being built: members with the line that listed them.
+#[derive(Debug, Default)]
+pub(crate) struct SetBuild {
+    pub(crate) members: Vec<(u64, Loc)>,
+}
+
+#[derive(Debug)]
+pub(crate) struct MatBuild {
+    pub(crate) loc: Loc,
+    pub(crate) elastic: Option<(f64, f64)>,
+    pub(crate) density: Option<f64>,
+}
+
+#[derive(Debug)]
+pub(crate) enum BcTarget {
+    Node(u64),
+    Set(String),
+}
+
+#[derive(Debug)]
+pub(crate) struct PendingBc {
+    pub(crate) target: BcTarget,
+    pub(crate) dofs: Vec<Dof>,
+    pub(crate) loc: Loc,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum BeamKind {
+    Circ,
+    Pipe,
+    Rect,
+    General { ky: f64, kz: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SetKind {
+    Node,
+    Element,
+}
+
+struct PendingElem {
+    id: u64,
+    nodes: Vec<u64>,
+    loc: Loc,
+}
+
+enum Ctx {
+    None,
+    Node {
+        nset: Option<String>,
+    },
+    Element {
+        block: usize,
+        pending: Option<PendingElem>,
+    },
+    Set {
+        kind: SetKind,
+        name: String,
+        generate: bool,
+    },
+    Material,
+    Elastic {
+        material: String,
+        loc: Loc,
+        done: bool,
+    },
+    Density {
+        material: String,
+        loc: Loc,
+        done: bool,
+    },
+    Beam {
+        elset: String,
+        material: String,
+        kind: BeamKind,
+        loc: Loc,
+        shape: Option<BeamShape>,
+        orientation: Option<[f64; 3]>,
+        lines: usize,
+    },
+    Shell {
+        elset: String,
+        material: String,
+        loc: Loc,
+        thickness: Option<f64>,
+    },
+    Boundary,
+    Frequency {
+        loc: Loc,
+        done: bool,
+    },
+    /// Keyword without data lines (`*STEP`, `*END STEP`).
+    NoData {
+        keyword: &'static str,
+    },
+    /// Data lines silently ignored (`*STATIC`).
+    Ignore,
+    /// Skipped keyword (warned once at the keyword line).
+    Skip,
+}
+
+pub(crate) struct Parser {
+    pub(crate) files: Vec<String>,
+    pub(crate) mesh: Mesh,
+    pub(crate) warnings: Vec<Warning>,
+    ctx: Ctx,
+    pub(crate) node_loc: Vec<Loc>,
+    pub(crate) elem_loc: HashMap<u64, Loc>,
+    pub(crate) nsets: BTreeMap<String, SetBuild>,
+    pub(crate) elsets: BTreeMap<String, SetBuild>,
+    pub(crate) materials: BTreeMap<String, MatBuild>,
+    current_material: Option<String>,
+    pub(crate) sections: Vec<(Section, Loc)>,
+    pub(crate) bcs: Vec<PendingBc>,
+    in_step: Option<Loc>,
+    pub(crate) saw_keyword: bool,
+}
+
+/// Keyword names skipped with a warning (their data lines too).
+const SKIPPED: &[&str] = &[
+    "HEADING",
+    "NODE PRINT",
+    "EL PRINT",
+    "NODE FILE",
+    "EL FILE",
+    "CLOAD",
+    "DLOAD",
+    "OUTPUT",
+    "NODE OUTPUT",
+    "ELEMENT OUTPUT",
+    "RESTART",
+    "PREPRINT",
+];
+
+/// Parsed keyword line.
+struct Keyword {
+    name: String,
+    params: Vec<(String, String)>,
+}
+
+impl Keyword {
+    fn parse(text: &str) -> Keyword {
+        let body = text.strip_prefix('*').unwrap_or(text);
+        let mut parts = body.split(',');
+        let name = parts
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .to_ascii_uppercase();
+        let params = parts
+            .filter_map(|p| {
+                let p = p.trim();
+                if p.is_empty() {
+                    return None;
+                }
+                Some(match p.split_once('=') {
+                    Some((k, v)) => (k.trim().to_ascii_uppercase(), v.trim().to_string()),
+                    None => (p.to_ascii_uppercase(), String::new()),
+                })
+            })
+            .collect();
+        Keyword { name, params }
+    }
+
+    fn get(&self, key: &str) -> Option<&str> {
+        self.params
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
+    fn has(&self, key: &str) -> bool {
+        self.params.iter().any(|(k, _)| k == key)
+    }
+}
+
+/// Split a data line into trimmed fields; a trailing comma gives no field
+/// but is reported.
+fn fields(t: &str) -> (Vec<&str>, bool) {
+    let mut f: Vec<&str> = t.split(',').map(str::trim).collect();
+    let trailing = f.len() > 1 && f.last().is_some_and(|s| s.is_empty());
+    if trailing {
+        f.pop();
+    }
+    (f, trailing)
+}
+
+fn looks_numeric(s: &str) -> bool {
+    s.chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_digit() || c == '+' || c == '-' || c == '.')
+}
+
+impl Parser {
+    pub(crate) fn new() -> Self {
+        Parser {
+            files: Vec::new(),
+            mesh: Mesh::new(),
+            warnings: Vec::new(),
+            ctx: Ctx::None,
+            node_loc: Vec::new(),
+            elem_loc: HashMap::new(),
+            nsets: BTreeMap::new(),
+            elsets: BTreeMap::new(),
+            materials: BTreeMap::new(),
+            current_material: None,
+            sections: Vec::new(),
+            bcs: Vec::new(),
+            in_step: None,
+            saw_keyword: false,
+        }
+    }
+
+    fn add_file(&mut self, name: &str) -> u32 {
+        self.files.push(name.to_string());
+        (self.files.len() - 1) as u32
+    }
+
+    pub(crate) fn sl(&self, loc: Loc) -> SourceLoc {
+        SourceLoc {
+            file: self
+                .files
+                .get(loc.file as usize)
+                .cloned()
+                .unwrap_or_default(),
+            line: loc.line as usize,
+        }
+    }
+
+    fn warn(&mut self, loc: Loc, message: impl Into<String>) {
+        let loc = self.sl(loc);
+        self.warnings.push(Warning {
+            loc,
+            message: message.into(),
+        });
+    }
+
+    fn syntax(&self, loc: Loc, message: impl Into<String>) -> InpError {
+        InpError::Syntax {
+            loc: self.sl(loc),
+            message: message.into(),
+        }
+    }
+
+    /// Feed one file's text; returns the location of its last line.
+    fn feed(
+        &mut self,
+        text: &str,
+        file: u32,
+        dir: Option<&Path>,
+        depth: usize,
+    ) -> Result<Loc, InpError> {
+        let mut kw: Option<(String, Loc)> = None;
+        let mut last = Loc { file, line: 1 };
+        for (i, raw) in text.split('\n').enumerate() {
+            let loc = Loc {
+                file,
+                line: u32::try_from(i + 1).unwrap_or(u32::MAX),
+            };
+            last = loc;
+            let line = raw.strip_suffix('\r').unwrap_or(raw);
+            if let Some(b) = line
+                .bytes()
+                .find(|&b| (b < 0x20 && b != b'\t') || b == 0x7f)
+            {
+                return Err(InpError::NotText {
+                    loc: self.sl(loc),
+                    message: format!("control byte 0x{b:02x} in a line (binary file?)"),
+                });
+            }
+            let t = line.trim();
+            if t.is_empty() || t.starts_with("**") {
+                continue;
+            }
+            if let Some((mut acc, kloc)) = kw.take() {
+                // Continuation of a keyword line ending with a comma, unless
+                // this line is plainly data or a new keyword.
+                let first = t.split(',').next().unwrap_or("").trim();
+                if !t.starts_with('*') && !looks_numeric(first) {
+                    acc.push_str(t);
+                    if t.ends_with(',') {
+                        kw = Some((acc, kloc));
+                        continue;
+                    }
+                    self.keyword(&acc, kloc, dir, depth)?;
+                    continue;
+                }
+                self.keyword(&acc, kloc, dir, depth)?;
+            }
+            if t.starts_with('*') {
+                if t.ends_with(',') {
+                    kw = Some((t.to_string(), loc));
+                } else {
+                    self.keyword(t, loc, dir, depth)?;
+                }
+            } else {
+                self.data(t, loc)?;
+            }
+        }
+        if let Some((acc, kloc)) = kw {
+            self.keyword(&acc, kloc, dir, depth)?;
+        }
+        Ok(last)
+    }
+
+    fn include(
+        &mut self,
+        k: &Keyword,
+        loc: Loc,
+        dir: Option<&Path>,
+        depth: usize,
+    ) -> Result<(), InpError> {
+        let input = k
+            .get("INPUT")
+            .filter(|s| !s.is_empty())
+            .ok_or_else(|| self.syntax(loc, "*INCLUDE needs INPUT=<file>"))?;
+        let input = input.trim_matches('"');
+        if depth + 1 > MAX_INCLUDE_DEPTH {
+            return Err(self.syntax(
+                loc,
+                format!("*INCLUDE nested deeper than {MAX_INCLUDE_DEPTH} levels (include cycle?)"),
+            ));
+        }
+        let path: PathBuf = match dir {
+            Some(d) => d.join(input),
+            None => PathBuf::from(input),
+        };
+        let name = path.display().to_string();
+        let bytes = std::fs::read(&path).map_err(|source| InpError::Io {
+            loc: self.sl(loc),
+            action: "read",
+            path: name.clone(),
+            source,
+        })?;
+        let text = to_text(&bytes, &name)?;
+        let file = self.add_file(&name);
+        let sub_dir = path.parent().map(Path::to_path_buf);
+        self.feed(text, file, sub_dir.as_deref(), depth + 1)?;
+        Ok(())
+    }
+
+    /// Close the current keyword: flush pending data and check that
+    /// keywords that need data lines got them.
+    pub(crate) fn finish_ctx(&mut self) -> Result<(), InpError> {
+        let ctx = std::mem::replace(&mut self.ctx, Ctx::None);
+        match ctx {
+            Ctx::Element {
+                pending: Some(pe),
+                block,
+            } => {
+                let kind = self.mesh.blocks[block].kind;
+                Err(InpError::Truncated {
+                    loc: self.sl(pe.loc),
+                    message: format!(
+                        "element {} has {} of the {} nodes of TYPE={}",
+                        pe.id,
+                        pe.nodes.len(),
+                        kind.n_nodes(),
+                        kind.name()
+                    ),
+                })
+            }
+            Ctx::Elastic {
+                loc, done: false, ..
+            } => Err(InpError::Truncated {
+                loc: self.sl(loc),
+                message: "*ELASTIC expects a data line 'E, nu'".into(),
+            }),
+            Ctx::Density {
+                loc, done: false, ..
+            } => Err(InpError::Truncated {
+                loc: self.sl(loc),
+                message: "*DENSITY expects a data line 'rho'".into(),
+            }),
+            Ctx::Frequency { loc, done: false } => Err(InpError::Truncated {
+                loc: self.sl(loc),
+                message: "*FREQUENCY expects a data line with the number of modes".into(),
+            }),
+            Ctx::Beam {
+                elset,
+                material,
+                loc,
+                shape,
+                orientation,
+                ..
+            } => match shape {
+                Some(shape) => {
+                    let s = Section::Beam {
+                        elset,
+                        material,
+                        shape,
+                        orientation,
+                        loc: self.sl(loc),
+                    };
+                    self.sections.push((s, loc));
+                    Ok(())
+                }
+                None => Err(InpError::Truncated {
+                    loc: self.sl(loc),
+                    message: "beam section expects a data line with the section dimensions".into(),
+                }),
+            },
+            Ctx::Shell {
+                elset,
+                material,
+                loc,
+                thickness,
+            } => match thickness {
+                Some(thickness) => {
+                    let s = Section::Shell {
+                        elset,
+                        material,
+                        thickness,
+                        loc: self.sl(loc),
+                    };
+                    self.sections.push((s, loc));
+                    Ok(())
+                }
+                None => Err(InpError::Truncated {
+                    loc: self.sl(loc),
+                    message: "*SHELL SECTION expects a data line with the thickness".into(),
+                }),
+            },
+            _ => Ok(()),
+        }
+    }
+
+    fn name_param(&self, k: &Keyword, key: &str, loc: Loc) -> Result<String, InpError> {
+        match k.get(key) {
+            Some(v) if !v.is_empty() => Ok(v.trim_matches('"').to_ascii_uppercase()),
+            _ => Err(self.syntax(loc, format!("*{} needs {key}=<name>", k.name))),
+        }
+    }
+
+    fn keyword(
+        &mut self,
+        text: &str,
+        loc: Loc,
+        dir: Option<&Path>,
+        depth: usize,
+    ) -> Result<(), InpError> {
+        let k = Keyword::parse(text);
+        if k.name.is_empty() {
+            return Err(self.syntax(loc, "keyword line without a keyword name"));
+        }
+        if k.name == "INCLUDE" {
+            // Included data lines continue the current keyword.
+            return self.include(&k, loc, dir, depth);
+        }
+        self.finish_ctx()?;
+        self.saw_keyword = true;
+        let name = k.name.as_str();
+        if !matches!(name, "ELASTIC" | "DENSITY") && !is_unknown(name) {
+            self.current_material = None;
+        }
+        self.ctx = match name {
+            "NODE" => Ctx::Node {
+                nset: k
+                    .get("NSET")
+                    .filter(|s| !s.is_empty())
+                    .map(|s| s.to_ascii_uppercase()),
+            },
+            "ELEMENT" => {
+                let ty = k
+                    .get("TYPE")
+                    .filter(|s| !s.is_empty())
+                    .ok_or_else(|| self.syntax(loc, "*ELEMENT needs TYPE=<element type>"))?;
+                let kind = ElementType::parse(ty).ok_or_else(|| InpError::UnsupportedElement {
+                    loc: self.sl(loc),
+                    name: show(ty),
+                })?;
+                let elset = k
+                    .get("ELSET")
+                    .filter(|s| !s.is_empty())
+                    .map(|s| s.to_ascii_uppercase());
+                if let Some(e) = &elset {
+                    self.elsets.entry(e.clone()).or_default();
+                }
+                self.mesh.blocks.push(ElementBlock {
+                    kind,
+                    elset,
+                    ids: Vec::new(),
+                    connectivity: Vec::new(),
+                    lines: Vec::new(),
+                });
+                Ctx::Element {
+                    block: self.mesh.blocks.len() - 1,
+                    pending: None,
+                }
+            }
+            "NSET" | "ELSET" => {
+                let (kind, key) = if name == "NSET" {
+                    (SetKind::Node, "NSET")
+                } else {
+                    (SetKind::Element, "ELSET")
+                };
+                let set = self.name_param(&k, key, loc)?;
+                match kind {
+                    SetKind::Node => self.nsets.entry(set.clone()).or_default(),
+                    SetKind::Element => self.elsets.entry(set.clone()).or_default(),
+                };
+                Ctx::Set {
+                    kind,
+                    name: set,
+                    generate: k.has("GENERATE"),
+                }
+            }
+            "MATERIAL" => {
+                let m = self.name_param(&k, "NAME", loc)?;
+                if let Some(prev) = self.materials.get(&m) {
+                    return Err(InpError::Duplicate {
+                        loc: self.sl(loc),
+                        what: format!("material {}", show(&m)),
+                        first: self.sl(prev.loc),
+                    });
+                }
+                self.materials.insert(
+                    m.clone(),
+                    MatBuild {
+                        loc,
+                        elastic: None,
+                        density: None,
+                    },
+                );
+                self.current_material = Some(m);
+                Ctx::Material
+            }
+            "ELASTIC" | "DENSITY" => {
+                let material = self.current_material.clone().ok_or_else(|| {
+                    self.syntax(loc, format!("*{name} outside a *MATERIAL definition"))
+                })?;
+                if name == "ELASTIC" {
+                    if let Some(t) = k.get("TYPE") {
+                        let t = t.to_ascii_uppercase();
+                        if t != "ISO" && t != "ISOTROPIC" {
+                            return Err(InpError::Unsupported {
+                                loc: self.sl(loc),
+                                message: format!(
+                                    "*ELASTIC, TYPE={} not supported (isotropic only)",
+                                    show(&t)
+                                ),
+                            });
+                        }
+                    }
+                    Ctx::Elastic {
+                        material,
+                        loc,
+                        done: false,
+                    }
+                } else {
+                    Ctx::Density {
+                        material,
+                        loc,
+                        done: false,
+                    }
+                }
+            }
+            "BEAM SECTION" | "BEAM GENERAL SECTION" => {
+                let elset = self.name_param(&k, "ELSET", loc)?;
+                let material = self.name_param(&k, "MATERIAL", loc)?;
+                let general = name == "BEAM GENERAL SECTION";
+                let sect = k.get("SECTION").map(str::to_ascii_uppercase);
+                let kind = match (general, sect.as_deref()) {
+                    (false, Some("CIRC")) => BeamKind::Circ,
+                    (false, Some("PIPE")) => BeamKind::Pipe,
+                    (false, Some("RECT")) => BeamKind::Rect,
+                    (true, None | Some("GENERAL")) => {
+                        let coef = |p: &mut Parser, key: &str| -> Result<f64, InpError> {
+                            match k.get(key) {
+                                Some(v) => {
+                                    let c =
+                                        p.real(v, loc, || format!("shear coefficient {key}"))?;
+                                    if c <= 0.0 {
+                                        return Err(p.nonphysical(
+                                            loc,
+                                            format!("shear coefficient {key}"),
+                                            c,
+                                            "> 0",
+                                        ));
+                                    }
+                                    Ok(c)
+                                }
+                                None => {
+                                    p.warn(
+                                        loc,
+                                        format!(
+                                            "{key} not given: shear coefficient {DEFAULT_GENERAL_SHEAR_COEFFICIENT:.6} assumed"
+                                        ),
+                                    );
+                                    Ok(DEFAULT_GENERAL_SHEAR_COEFFICIENT)
+                                }
+                            }
+                        };
+                        let ky = coef(self, "KY")?;
+                        let kz = coef(self, "KZ")?;
+                        BeamKind::General { ky, kz }
+                    }
+                    (false, None) => {
+                        return Err(
+                            self.syntax(loc, "*BEAM SECTION needs SECTION=CIRC, PIPE or RECT")
+                        );
+                    }
+                    (_, Some(other)) => {
+                        return Err(InpError::Unsupported {
+                            loc: self.sl(loc),
+                            message: format!(
+                                "*{name}, SECTION={} not supported (CIRC, PIPE, RECT; GENERAL for *BEAM GENERAL SECTION)",
+                                show(other)
+                            ),
+                        });
+                    }
+                };
+                Ctx::Beam {
+                    elset,
+                    material,
+                    kind,
+                    loc,
+                    shape: None,
+                    orientation: None,
+                    lines: 0,
+                }
+            }
+            "SHELL SECTION" => {
+                if k.has("COMPOSITE") {
+                    return Err(InpError::Unsupported {
+                        loc: self.sl(loc),
+                        message: "*SHELL SECTION, COMPOSITE not supported".into(),
+                    });
+                }
+                Ctx::Shell {
+                    elset: self.name_param(&k, "ELSET", loc)?,
+                    material: self.name_param(&k, "MATERIAL", loc)?,
+                    loc,
+                    thickness: None,
+                }
+            }
+            "BOUNDARY" => Ctx::Boundary,
+            "STEP" => {
+                if let Some(open) = self.in_step {
+                    return Err(self.syntax(
+                        loc,
+                        format!(
+                            "*STEP inside the step opened at {} (missing *END STEP?)",
+                            self.sl(open)
+                        ),
+                    ));
+                }
+                self.in_step = Some(loc);
+                Ctx::NoData { keyword: "STEP" }
+            }
+            "END STEP" => {
+                if self.in_step.take().is_none() {
+                    self.warn(loc, "*END STEP without *STEP ignored");
+                }
+                Ctx::NoData {
+                    keyword: "END STEP",
+                }
+            }
+            "FREQUENCY" | "STATIC" => {
+                if self.in_step.is_none() {
+                    return Err(self.syntax(loc, format!("*{name} outside a *STEP")));
+                }
+                if name == "STATIC" {
+                    self.mesh.steps.push(Step::Static);
+                    Ctx::Ignore
+                } else {
+                    Ctx::Frequency { loc, done: false }
+                }
+            }
+            _ if SKIPPED.contains(&name) => {
+                self.warn(loc, format!("*{name} skipped with its data lines"));
+                Ctx::Skip
+            }
+            _ => {
+                self.warn(
+                    loc,
+                    format!(
+                        "unknown keyword *{} skipped with its data lines",
+                        show(name)
+                    ),
+                );
+                Ctx::Skip
+            }
+        };
+        Ok(())
+    }
+
+    // ---- number helpers -------------------------------------------------
+
+    fn real(&self, s: &str, loc: Loc, what: impl FnOnce() -> String) -> Result<f64, InpError> {
+        let t = s.trim();
+        let v = match t.parse::<f64>() {
+            Ok(v) => v,
+            Err(_) => {
+                // Fortran exponent letter D (1.0D3), accepted by Abaqus.
+                let alt = t.replace(['d', 'D'], "e");
+                match (t.contains(['d', 'D']), alt.parse::<f64>()) {
+                    (true, Ok(v)) => v,
+                    _ => {
+                        return Err(InpError::Number {
+                            loc: self.sl(loc),
+                            what: what(),
+                            text: show(t),
+                            expected: "a real number",
+                        });
+                    }
+                }
+            }
+        };
+        if !v.is_finite() {
+            return Err(InpError::NonFinite {
+                loc: self.sl(loc),
+                what: what(),
+                value: v,
+            });
+        }
+        Ok(v)
+    }
+
+    fn id(&self, s: &str, loc: Loc, what: impl FnOnce() -> String) -> Result<u64, InpError> {
+        match s.trim().parse::<u64>() {
+            Ok(v) if v > 0 => Ok(v),
+            _ => Err(InpError::Number {
+                loc: self.sl(loc),
+                what: what(),
+                text: show(s.trim()),
+                expected: "a positive integer",
+            }),
+        }
+    }
+
+    fn nonphysical(
+        &self,
+        loc: Loc,
+        what: impl Into<String>,
+        value: f64,
+        requirement: &str,
+    ) -> InpError {
+        InpError::NonPhysical {
+            loc: self.sl(loc),
+            what: what.into(),
+            value,
+            requirement: requirement.into(),
+        }
+    }
+
+    fn positive(&self, v: f64, loc: Loc, what: &str) -> Result<f64, InpError> {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.nonphysical(loc, what, v, "> 0"))
+        }
+    }
+
+    /// Required real field `i`.
+    fn field_real(&self, f: &[&str], i: usize, loc: Loc, what: &str) -> Result<f64, InpError> {
+        match f.get(i) {
+            Some(s) if !s.is_empty() => self.real(s, loc, || what.to_string()),
+            _ => Err(self.syntax(loc, format!("missing {what} (field {})", i + 1))),
+        }
+    }
+
+    // ---- data lines -----------------------------------------------------
+
+    fn data(&mut self, t: &str, loc: Loc) -> Result<(), InpError> {
+        let mut ctx = std::mem::replace(&mut self.ctx, Ctx::None);
+        let r = self.data_in(&mut ctx, t, loc);
+        self.ctx = ctx;
+        r
+    }
+
+    fn data_in(&mut self, ctx: &mut Ctx, t: &str, loc: Loc) -> Result<(), InpError> {
+        match ctx {
+            Ctx::None => {
+                Err(self.syntax(loc, format!("data line '{}' before any keyword", show(t))))
+            }
+            Ctx::Node { nset } => {
+                let (f, _) = fields(t);
+                if f.len() > 4 {
+                    return Err(self.syntax(
+                        loc,
+                        format!("node line has {} fields; expected 'id, x, y, z'", f.len()),
+                    ));
+                }
+                let id = self.id(f[0], loc, || "node id".into())?;
+                let mut xyz = [0.0; 3];
+                for (c, x) in xyz.iter_mut().enumerate() {
+                    if let Some(s) = f.get(c + 1).filter(|s| !s.is_empty()) {
+                        *x = self.real(s, loc, || {
+                            format!("node {id} {} coordinate", ["x", "y", "z"][c])
+                        })?;
+                    }
+                }
+                match self.mesh.add_node(id, xyz) {
+                    Ok(_) => self.node_loc.push(loc),
+                    Err(i) => {
+                        return Err(InpError::Duplicate {
+                            loc: self.sl(loc),
+                            what: format!("node id {id}"),
+                            first: self.sl(self.node_loc[i]),
+                        });
+                    }
+                }
+                if let Some(s) = nset {
+                    self.nsets
+                        .entry(s.clone())
+                        .or_default()
+                        .members
+                        .push((id, loc));
+                }
+                Ok(())
+            }
+            Ctx::Element { block, pending } => {
+                let (f, _) = fields(t);
+                let block = *block;
+                let kind = self.mesh.blocks[block].kind;
+                let n = kind.n_nodes();
+                let (pe, rest) = match pending.take() {
+                    Some(pe) => (pe, &f[..]),
+                    None => {
+                        let id = self.id(f[0], loc, || "element id".into())?;
+                        let pe = PendingElem {
+                            id,
+                            nodes: Vec::with_capacity(n),
+                            loc,
+                        };
+                        (pe, &f[1..])
+                    }
+                };
+                self.element_fields(block, pending, pe, rest, loc, n, kind)
+            }
+            Ctx::Set {
+                kind,
+                name,
+                generate,
+            } => {
+                let (f, _) = fields(t);
+                let kind = *kind;
+                let what = match kind {
+                    SetKind::Node => "node",
+                    SetKind::Element => "element",
+                };
+                let mut add: Vec<(u64, Loc)> = Vec::new();
+                if *generate {
+                    if !(2..=3).contains(&f.len()) {
+                        return Err(self
+                            .syntax(loc, "GENERATE data line must be 'first, last[, increment]'"));
+                    }
+                    let a = self.id(f[0], loc, || format!("first {what} of GENERATE"))?;
+                    let b = self.id(f[1], loc, || format!("last {what} of GENERATE"))?;
+                    let step = match f.get(2) {
+                        Some(s) if !s.is_empty() => {
+                            self.id(s, loc, || "GENERATE increment".into())?
+                        }
+                        _ => 1,
+                    };
+                    if b < a {
+                        return Err(self.syntax(
+                            loc,
+                            format!("GENERATE range {a}..{b} is empty (last < first)"),
+                        ));
+                    }
+                    let count = (b - a) / step + 1;
+                    if count > MAX_GENERATE {
+                        return Err(InpError::Unsupported {
+                            loc: self.sl(loc),
+                            message: format!(
+                                "GENERATE range of {count} ids exceeds the limit of {MAX_GENERATE}"
+                            ),
+                        });
+                    }
+                    let mut v = a;
+                    for _ in 0..count {
+                        add.push((v, loc));
+                        v = v.saturating_add(step);
+                    }
+                } else {
+                    for s in f.iter().filter(|s| !s.is_empty()) {
+                        if looks_numeric(s) {
+                            add.push((self.id(s, loc, || format!("{what} id in set"))?, loc));
+                        } else {
+                            let other = s.trim_matches('"').to_ascii_uppercase();
+                            let src = match kind {
+                                SetKind::Node => self.nsets.get(&other),
+                                SetKind::Element => self.elsets.get(&other),
+                            };
+                            match src {
+                                Some(set) => {
+                                    add.extend(set.members.iter().map(|&(id, _)| (id, loc)))
+                                }
+                                None => {
+                                    return Err(InpError::MissingReference {
+                                        loc: self.sl(loc),
+                                        message: format!(
+                                            "{what} set {} is not defined (before this line)",
+                                            show(&other)
+                                        ),
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+                let set = match kind {
+                    SetKind::Node => self.nsets.entry(name.clone()).or_default(),
+                    SetKind::Element => self.elsets.entry(name.clone()).or_default(),
+                };
+                set.members.extend(add);
+                Ok(())
+            }
+            Ctx::Material => Err(self.syntax(
+                loc,
+                "unexpected data line after *MATERIAL (expected *ELASTIC or *DENSITY)",
+            )),
+            Ctx::Elastic { material, done, .. } => {
+                if *done {
+                    self.warn(
+                        loc,
+                        "additional *ELASTIC data line ignored (temperature dependence not supported)",
+                    );
+                    return Ok(());
+                }
+                let (f, _) = fields(t);
+                let e = self.field_real(&f, 0, loc, "Young's modulus E")?;
+                let nu = self.field_real(&f, 1, loc, "Poisson's ratio nu")?;
+                if e <= 0.0 {
+                    return Err(self.nonphysical(loc, "Young's modulus E", e, "> 0"));
+                }
+                if !(nu > -1.0 && nu < 0.5) {
+                    return Err(self.nonphysical(loc, "Poisson's ratio nu", nu, "in (-1, 0.5)"));
+                }
+                if let Some(m) = self.materials.get_mut(material.as_str()) {
+                    if m.elastic.is_some() {
+                        self.warn(loc, "second *ELASTIC of the material overrides the first");
+                    }
+                    if let Some(m) = self.materials.get_mut(material.as_str()) {
+                        m.elastic = Some((e, nu));
+                    }
+                }
+                *done = true;
+                Ok(())
+            }
+            Ctx::Density { material, done, .. } => {
+                if *done {
+                    self.warn(
+                        loc,
+                        "additional *DENSITY data line ignored (temperature dependence not supported)",
+                    );
+                    return Ok(());
+                }
+                let (f, _) = fields(t);
+                let rho = self.field_real(&f, 0, loc, "density rho")?;
+                self.positive(rho, loc, "density rho")?;
+                if let Some(m) = self.materials.get_mut(material.as_str()) {
+                    m.density = Some(rho);
+                }
+                *done = true;
+                Ok(())
+            }
+            Ctx::Beam {
+                kind,
+                shape,
+                orientation,
+                lines,
+                ..
+            } => {
+                let (f, _) = fields(t);
+                *lines += 1;
+                match *lines {
+                    1 => {
+                        *shape = Some(match *kind {
+                            BeamKind::Circ => BeamShape::Circle {
+                                radius: {
+                                    let r = self.field_real(&f, 0, loc, "radius")?;
+                                    self.positive(r, loc, "radius")?
+                                },
+                            },
+                            BeamKind::Pipe => {
+                                let r = self.field_real(&f, 0, loc, "outer radius")?;
+                                let th = self.field_real(&f, 1, loc, "wall thickness")?;
+                                self.positive(r, loc, "outer radius")?;
+                                self.positive(th, loc, "wall thickness")?;
+                                if th >= r {
+                                    return Err(self.nonphysical(
+                                        loc,
+                                        "pipe wall thickness",
+                                        th,
+                                        &format!("< outer radius {r}"),
+                                    ));
+                                }
+                                BeamShape::Pipe {
+                                    outer_radius: r,
+                                    thickness: th,
+                                }
+                            }
+                            BeamKind::Rect => {
+                                let a = self.field_real(&f, 0, loc, "width a (local 1)")?;
+                                let b = self.field_real(&f, 1, loc, "height b (local 2)")?;
+                                self.positive(a, loc, "rectangle width a")?;
+                                self.positive(b, loc, "rectangle height b")?;
+                                BeamShape::Rectangle {
+                                    width_y: a,
+                                    height_z: b,
+                                }
+                            }
+                            BeamKind::General { ky, kz } => {
+                                let a = self.field_real(&f, 0, loc, "area A")?;
+                                let i11 = self.field_real(&f, 1, loc, "I11")?;
+                                let i12 = self.field_real(&f, 2, loc, "I12")?;
+                                let i22 = self.field_real(&f, 3, loc, "I22")?;
+                                let j = self.field_real(&f, 4, loc, "torsion constant J")?;
+                                self.positive(a, loc, "area A")?;
+                                self.positive(i11, loc, "I11")?;
+                                self.positive(i22, loc, "I22")?;
+                                self.positive(j, loc, "torsion constant J")?;
+                                if i12 != 0.0 {
+                                    return Err(InpError::Unsupported {
+                                        loc: self.sl(loc),
+                                        message: format!(
+                                            "I12 = {i12}: non-principal section axes not supported (give principal values, I12 = 0)"
+                                        ),
+                                    });
+                                }
+                                BeamShape::General {
+                                    area: a,
+                                    iy: i11,
+                                    iz: i22,
+                                    j,
+                                    ky,
+                                    kz,
+                                }
+                            }
+                        });
+                        Ok(())
+                    }
+                    2 => {
+                        let mut n1 = [0.0; 3];
+                        for (c, x) in n1.iter_mut().enumerate() {
+                            if let Some(s) = f.get(c).filter(|s| !s.is_empty()) {
+                                *x = self.real(s, loc, || {
+                                    format!("orientation n1 component {}", c + 1)
+                                })?;
+                            }
+                        }
+                        if n1.iter().all(|&x| x == 0.0) {
+                            return Err(self.syntax(loc, "beam orientation n1 is the zero vector"));
+                        }
+                        *orientation = Some(n1);
+                        Ok(())
+                    }
+                    _ => {
+                        self.warn(loc, "extra beam section data line ignored");
+                        Ok(())
+                    }
+                }
+            }
+            Ctx::Shell { thickness, .. } => {
+                if thickness.is_some() {
+                    self.warn(loc, "extra *SHELL SECTION data line ignored");
+                    return Ok(());
+                }
+                let (f, _) = fields(t);
+                let th = self.field_real(&f, 0, loc, "shell thickness")?;
+                *thickness = Some(self.positive(th, loc, "shell thickness")?);
+                Ok(())
+            }
+            Ctx::Boundary => self.boundary_line(t, loc),
+            Ctx::Frequency { done, .. } => {
+                if *done {
+                    return Err(self.syntax(loc, "unexpected second *FREQUENCY data line"));
+                }
+                let (f, _) = fields(t);
+                let modes = match f.first() {
+                    Some(s) if !s.is_empty() => s.parse::<usize>().ok().filter(|&m| m > 0),
+                    _ => None,
+                }
+                .ok_or_else(|| InpError::Number {
+                    loc: self.sl(loc),
+                    what: "number of modes".into(),
+                    text: show(f.first().copied().unwrap_or("")),
+                    expected: "a positive integer",
+                })?;
+                self.mesh.steps.push(Step::Frequency { modes });
+                *done = true;
+                Ok(())
+            }
+            Ctx::NoData { keyword } => Err(self.syntax(
+                loc,
+                format!("unexpected data line '{}' after *{keyword}", show(t)),
+            )),
+            Ctx::Ignore | Ctx::Skip => Ok(()),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn element_fields(
+        &mut self,
+        block: usize,
+        pending: &mut Option<PendingElem>,
+        mut pe: PendingElem,
+        f: &[&str],
+        loc: Loc,
+        n: usize,
+        kind: ElementType,
+    ) -> Result<(), InpError> {
+        for s in f {
+            if s.is_empty() {
+                return Err(self.syntax(loc, format!("empty node field in element {}", pe.id)));
+            }
+            let id = pe.id;
+            pe.nodes
+                .push(self.id(s, loc, || format!("node id of element {id}"))?);
+        }
+        if pe.nodes.len() > n {
+            return Err(self.syntax(
+                loc,
+                format!(
+                    "element {} lists {} nodes; TYPE={} has {n}",
+                    pe.id,
+                    pe.nodes.len(),
+                    kind.name()
+                ),
+            ));
+        }
+        if pe.nodes.len() < n {
+            *pending = Some(pe);
+            return Ok(());
+        }
+        if let Some(&first) = self.elem_loc.get(&pe.id) {
+            return Err(InpError::Duplicate {
+                loc: self.sl(pe.loc),
+                what: format!("element id {}", pe.id),
+                first: self.sl(first),
+            });
+        }
+        self.elem_loc.insert(pe.id, pe.loc);
+        let sl = self.sl(pe.loc);
+        let b = &mut self.mesh.blocks[block];
+        b.ids.push(pe.id);
+        b.connectivity.push(pe.nodes);
+        b.lines.push(sl);
+        if let Some(e) = b.elset.clone() {
+            self.elsets
+                .entry(e)
+                .or_default()
+                .members
+                .push((pe.id, pe.loc));
+        }
+        Ok(())
+    }
+
+    fn boundary_line(&mut self, t: &str, loc: Loc) -> Result<(), InpError> {
+        let (f, _) = fields(t);
+        let target_s = f[0];
+        if target_s.is_empty() {
+            return Err(self.syntax(loc, "*BOUNDARY line without a node or node set"));
+        }
+        let target = if looks_numeric(target_s) {
+            BcTarget::Node(self.id(target_s, loc, || "boundary node id".into())?)
+        } else {
+            BcTarget::Set(target_s.trim_matches('"').to_ascii_uppercase())
+        };
+        let first_s = f.get(1).copied().unwrap_or("");
+        if first_s.is_empty() {
+            return Err(self.syntax(
+                loc,
+                "*BOUNDARY line needs 'node or set, first DOF[, last DOF]'",
+            ));
+        }
+        let dofs: Vec<Dof> = if looks_numeric(first_s) {
+            let dof = |p: &Parser, s: &str, what: &str| -> Result<usize, InpError> {
+                let d = s.parse::<usize>().map_err(|_| InpError::Number {
+                    loc: p.sl(loc),
+                    what: what.into(),
+                    text: show(s),
+                    expected: "a DOF number 1..6",
+                })?;
+                if !(1..=6).contains(&d) {
+                    return Err(InpError::Unsupported {
+                        loc: p.sl(loc),
+                        message: format!("{what} {d} not supported (DOFs 1..6)"),
+                    });
+                }
+                Ok(d)
+            };
+            let a = dof(self, first_s, "first DOF")?;
+            let b = match f.get(2) {
+                Some(s) if !s.is_empty() => dof(self, s, "last DOF")?,
+                _ => a,
+            };
+            if b < a {
+                return Err(self.syntax(loc, format!("last DOF {b} < first DOF {a}")));
+            }
+            if let Some(s) = f.get(3).filter(|s| !s.is_empty()) {
+                let v = self.real(s, loc, || "prescribed displacement".into())?;
+                if v != 0.0 {
+                    return Err(InpError::Unsupported {
+                        loc: self.sl(loc),
+                        message: format!(
+                            "non-zero prescribed displacement not supported (value {v})"
+                        ),
+                    });
+                }
+            }
+            if f.len() > 4 {
+                return Err(self.syntax(loc, "*BOUNDARY line has more than 4 fields"));
+            }
+            (a..=b).filter_map(Dof::from_abaqus).collect()
+        } else {
+            let ty = first_s.to_ascii_uppercase();
+            let list: &[usize] = match ty.as_str() {
+                "ENCASTRE" => &[1, 2, 3, 4, 5, 6],
+                "PINNED" => &[1, 2, 3],
+                "XSYMM" => &[1, 5, 6],
+                "YSYMM" => &[2, 4, 6],
+                "ZSYMM" => &[3, 4, 5],
+                "XASYMM" => &[2, 3, 4],
+                "YASYMM" => &[1, 3, 5],
+                "ZASYMM" => &[1, 2, 6],
+                _ => {
+                    return Err(InpError::Unsupported {
+                        loc: self.sl(loc),
+                        message: format!(
+                            "boundary type '{}' not supported (DOF numbers, ENCASTRE, PINNED, [XYZ]SYMM, [XYZ]ASYMM)",
+                            show(first_s)
+                        ),
+                    });
+                }
+            };
+            list.iter().filter_map(|&d| Dof::from_abaqus(d)).collect()
+        };
+        self.bcs.push(PendingBc { target, dofs, loc });
+        Ok(())
+    }
+
+    fn finish(mut self, last: Loc) -> Result<ReadResult, InpError> {
+        if let Some(open) = self.in_step {
+            self.warn(open, "*STEP not closed by *END STEP (truncated file?)");
+        }
+        crate::check::finish(self, last)
+    }
+}
+
+/// Whether a keyword is neither a known model keyword nor a skipped one
+/// (unknown keywords do not end a `*MATERIAL` definition: they may be
+/// material options such as `*EXPANSION`).
+fn is_unknown(name: &str) -> bool {
+    !matches!(
+        name,
+        "NODE"
+            | "ELEMENT"
+            | "NSET"
+            | "ELSET"
+            | "MATERIAL"
+            | "ELASTIC"
+            | "DENSITY"
+            | "BEAM SECTION"
+            | "BEAM GENERAL SECTION"
+            | "SHELL SECTION"
+            | "BOUNDARY"
+            | "STEP"
+            | "END STEP"
+            | "FREQUENCY"
+            | "STATIC"
+    ) && !SKIPPED.contains(&name)
+}

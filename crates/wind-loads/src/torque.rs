@@ -1,0 +1,367 @@
+//! Aerodynamic rotor torque (paper Eq. 17; physics.md §3.1–3.2, §4.1).
+//!
+//! ```text
+//! V_h(t) = v(t) + Σ_k Δv_k(t)                           (free wind + disturbances, e.g. Eq. 18)
+//! T(t)   = P(V_h)/ω + G(V_h) · (v_eq^ws(V_h, θ) + v_eq^ts(V_h, θ))
+//! G      = ρ A V_h C_p R / λ₀ = 2 P(V_h) / (ω V_h)        (Eq. 17, C_p and λ₀ frozen at V_h)
+//! ```
+//! The steady term follows the power curve at the *instantaneous* hub wind,
+//! which is how the paper computes the torque under turbulence (Fig. 11b);
+//! combined with shear and shadow it uses Eq. 17's linearised disturbance
+//! about that instantaneous wind (physics.md §3.2, [A]). physics.md §9.7
+//! notes that the two are not mutually consistent (dP/dv ≈ 0 at 15 m/s on
+//! the surrogate curve, whereas Eq. 17 uses 2T₀/V_h); [`DisturbanceGain`]
+//! offers the curve slope as the alternative.
+//!
+//! The rotor azimuth is that of the [`fe_core::ExcitationContext`] when it is
+//! known, otherwise `θ(t) = θ₀ + ω t` from the constant rotor speed
+//! ([`AzimuthSource`]).
+
+use fe_core::{CoreError, Excitation, ExcitationContext};
+
+use crate::error::{Result, WindError};
+use crate::series::{ConstantWind, WindSpeed};
+use crate::turbine::Turbine;
+
+/// Gain of the shear / shadow equivalent-wind disturbance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DisturbanceGain {
+    /// Paper Eq. 17: `ρ A V_h C_p R/λ₀ = 2T₀/V_h`.
+    #[default]
+    Eq17,
+    /// Slope of the steady torque curve `dT₀/dv` (central difference, ±0.01 m/s).
+    CurveSlope,
+}
+
+/// Where the rotor azimuth comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AzimuthSource {
+    /// The context's azimuth when finite, else `θ₀ + ω t` (rad).
+    ContextOrFixedSpeed {
+        /// Azimuth of blade 1 at t = 0 (rad, 0 = up).
+        initial_rad: f64,
+    },
+    /// Always `θ₀ + ω t` with the turbine's constant rotor speed.
+    FixedSpeed {
+        /// Azimuth of blade 1 at t = 0 (rad, 0 = up).
+        initial_rad: f64,
+    },
+}
+
+impl Default for AzimuthSource {
+    fn default() -> Self {
+        AzimuthSource::ContextOrFixedSpeed { initial_rad: 0.0 }
+    }
+}
+
+/// The parts of one torque evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TorqueComponents {
+    /// Hub wind speed V_h used (m/s).
+    pub wind_m_s: f64,
+    /// Blade-1 azimuth used (rad).
+    pub azimuth_rad: f64,
+    /// Steady torque P(V_h)/ω (N·m).
+    pub steady_n_m: f64,
+    /// Wind-shear equivalent wind v_eq^ws (m/s).
+    pub shear_veq_m_s: f64,
+    /// Tower-shadow equivalent wind v_eq^ts (m/s).
+    pub shadow_veq_m_s: f64,
+    /// Disturbance gain G (N·m per m/s).
+    pub gain_n_m_per_m_s: f64,
+    /// Total aerodynamic torque (N·m).
+    pub total_n_m: f64,
+}
+
+/// Aerodynamic torque model of a rotor: free wind, additive disturbances,
+/// wind shear and tower shadow switched on or off.
+pub struct AeroTorque {
+    turbine: Turbine,
+    wind: Box<dyn WindSpeed>,
+    disturbances: Vec<Box<dyn WindSpeed>>,
+    shear: bool,
+    shadow: bool,
+    gain: DisturbanceGain,
+    azimuth: AzimuthSource,
+}
+
+impl std::fmt::Debug for AeroTorque {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AeroTorque")
+            .field("turbine", &self.turbine)
+            .field("disturbances", &self.disturbances.len())
+            .field("shear", &self.shear)
+            .field("shadow", &self.shadow)
+            .field("gain", &self.gain)
+            .field("azimuth", &self.azimuth)
+            .finish()
+    }
+}
+
+impl AeroTorque {
+    /// Uniform steady wind at the turbine's rated speed, no shear, no shadow.
+    /// Validates the turbine.
+    pub fn new(turbine: Turbine) -> Result<Self> {
+        turbine.validate()?;
+        let v = turbine.rated_wind_m_s;
+        Ok(AeroTorque {
+            turbine,
+            wind: Box::new(ConstantWind(v)),
+            disturbances: Vec::new(),
+            shear: false,
+            shadow: false,
+            gain: DisturbanceGain::Eq17,
+            azimuth: AzimuthSource::default(),
+        })
+    }
+
+    /// Use a uniform constant wind `v` (m/s); it must be > 0 and, unless the
+    /// turbine idles outside its range, within cut-in / cut-out.
+    pub fn with_constant_wind(mut self, v: f64) -> Result<Self> {
+        self.turbine.check_wind(v, f64::NAN)?;
+        self.wind = Box::new(ConstantWind(v));
+        Ok(self)
+    }
+
+    /// Use a free-stream wind time function (turbulence, CSV series, …).
+    #[must_use]
+    pub fn with_wind(mut self, wind: impl WindSpeed + 'static) -> Self {
+        self.wind = Box::new(wind);
+        self
+    }
+
+    /// Add an additive wind-speed disturbance Δv(t) (m/s), e.g. the relative
+    /// wind of platform pitch or surge (paper Eq. 18).
+    #[must_use]
+    pub fn with_disturbance(mut self, dv: impl WindSpeed + 'static) -> Self {
+        self.disturbances.push(Box::new(dv));
+        self
+    }
+
+    /// Switch wind shear (Eq. 15) on or off.
+    #[must_use]
+    pub fn with_shear(mut self, on: bool) -> Self {
+        self.shear = on;
+        self
+    }
+
+    /// Switch tower shadow (Eq. 16) on or off.
+    #[must_use]
+    pub fn with_shadow(mut self, on: bool) -> Self {
+        self.shadow = on;
+        self
+    }
+
+    /// Choose the disturbance gain.
+    #[must_use]
+    pub fn with_gain(mut self, gain: DisturbanceGain) -> Self {
+        self.gain = gain;
+        self
+    }
+
+    /// Choose the azimuth source.
+    #[must_use]
+    pub fn with_azimuth(mut self, azimuth: AzimuthSource) -> Self {
+        self.azimuth = azimuth;
+        self
+    }
+
+    /// The turbine.
+    pub fn turbine(&self) -> &Turbine {
+        &self.turbine
+    }
+
+    /// Blade-1 azimuth (rad) at time `t` (s) given an optional known azimuth.
+    pub fn azimuth_at(&self, t: f64, known: Option<f64>) -> f64 {
+        match self.azimuth {
+            AzimuthSource::ContextOrFixedSpeed { initial_rad } => {
+                known.unwrap_or(initial_rad + self.turbine.omega() * t)
+            }
+            AzimuthSource::FixedSpeed { initial_rad } => initial_rad + self.turbine.omega() * t,
+        }
+    }
+
+    /// Hub wind speed V_h(t) = v(t) + Σ Δv(t) (m/s), checked > 0.
+    pub fn hub_wind(&self, t: f64) -> Result<f64> {
+        let mut v = self.wind.speed(t)?;
+        for d in &self.disturbances {
+            v += d.speed(t)?;
+        }
+        if !(v.is_finite() && v > 0.0) {
+            return Err(WindError::NonPositiveWind {
+                value: v,
+                time: t,
+                origin: " (free wind plus disturbances)".into(),
+            });
+        }
+        Ok(v)
+    }
+
+    /// Evaluate every term at time `t` (s); `azimuth` as in [`Self::azimuth_at`].
+    pub fn components(&self, t: f64, azimuth: Option<f64>) -> Result<TorqueComponents> {
+        let v = self.hub_wind(t)?;
+        let theta = self.azimuth_at(t, azimuth);
+        let tb = &self.turbine;
+        if !tb.check_wind(v, t)? {
+            return Ok(TorqueComponents {
+                wind_m_s: v,
+                azimuth_rad: theta,
+                ..TorqueComponents::default()
+            });
+        }
+        let omega = tb.omega();
+        let steady = tb.raw_power(v) / omega;
+        let ws = if self.shear {
+            tb.rotor.wind_shear_veq(v, theta)
+        } else {
+            0.0
+        };
+        let ts = if self.shadow {
+            tb.rotor.tower_shadow_veq(v, theta)
+        } else {
+            0.0
+        };
+        let gain = if self.shear || self.shadow {
+            match self.gain {
+                DisturbanceGain::Eq17 => 2.0 * steady / v,
+                DisturbanceGain::CurveSlope => {
+                    let h = 0.01;
+                    (tb.raw_power(v + h) - tb.raw_power(v - h)) / (2.0 * h * omega)
+                }
+            }
+        } else {
+            0.0
+        };
+        Ok(TorqueComponents {
+            wind_m_s: v,
+            azimuth_rad: theta,
+            steady_n_m: steady,
+            shear_veq_m_s: ws,
+            shadow_veq_m_s: ts,
+            gain_n_m_per_m_s: gain,
+            total_n_m: steady + gain * (ws + ts),
+        })
+    }
+
+    /// Total aerodynamic torque (N·m) at time `t` (s).
+    pub fn torque(&self, t: f64, azimuth: Option<f64>) -> Result<f64> {
+        Ok(self.components(t, azimuth)?.total_n_m)
+    }
+
+    /// The torque as a plain time series (N·m) at `times` (s), azimuth from
+    /// the constant rotor speed.
+    pub fn sample(&self, times: &[f64]) -> Result<Vec<f64>> {
+        times.iter().map(|&t| self.torque(t, None)).collect()
+    }
+
+    /// Turn into an [`Excitation`] that adds `sign · T(t)` to free DOF `dof`
+    /// (the θz DOF of the rotor-end node of the main shaft, physics.md §3.4).
+    pub fn into_excitation(self, dof: usize, sign: f64) -> AeroTorqueLoad {
+        AeroTorqueLoad {
+            torque: self,
+            dof,
+            sign,
+            name: "aerodynamic_torque".into(),
+        }
+    }
+}
+
+/// The aerodynamic torque applied on one DOF, as an [`fe_core::Excitation`].
+#[derive(Debug)]
+pub struct AeroTorqueLoad {
+    torque: AeroTorque,
+    dof: usize,
+    sign: f64,
+    name: String,
+}
+
+impl AeroTorqueLoad {
+    /// The underlying torque model.
+    pub fn torque(&self) -> &AeroTorque {
+        &self.torque
+    }
+
+    /// Rename (name used in outputs).
+    #[must_use]
+    pub fn named(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+}
+
+impl Excitation for AeroTorqueLoad {
+    fn add_load(&self, ctx: &ExcitationContext<'_>, load: &mut [f64]) -> fe_core::Result<()> {
+        let n = load.len();
+        let slot = load.get_mut(self.dof).ok_or(CoreError::Dimension {
+            context: "AeroTorqueLoad load vector",
+            expected: self.dof + 1,
+            got: n,
+        })?;
+        *slot += self.sign * self.torque.torque(ctx.time, ctx.known_azimuth())?;
+        Ok(())
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn n_dofs(&self) -> Option<usize> {
+        Some(self.dof + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::series::HarmonicWind;
+
+    #[test]
+    fn uniform_wind_gives_steady_torque() {
+        let m = AeroTorque::new(Turbine::paper_1p5mw()).unwrap();
+        let t0 = m.turbine().steady_torque(15.0).unwrap();
+        for i in 0..10 {
+            assert_eq!(m.torque(i as f64, None).unwrap(), t0);
+        }
+    }
+
+    #[test]
+    fn context_azimuth_is_used() {
+        let m = AeroTorque::new(Turbine::paper_1p5mw())
+            .unwrap()
+            .with_shadow(true);
+        let down = m.torque(0.0, Some(std::f64::consts::PI)).unwrap();
+        let up = m.torque(0.0, Some(0.0)).unwrap();
+        assert!(down < up);
+        let exc = m.into_excitation(2, 1.0);
+        let mut f = vec![0.0; 3];
+        exc.add_load(
+            &ExcitationContext::at(0.0).with_azimuth(std::f64::consts::PI),
+            &mut f,
+        )
+        .unwrap();
+        assert_eq!(f[2], down);
+        assert!(
+            exc.add_load(&ExcitationContext::at(0.0), &mut [0.0; 2])
+                .is_err()
+        );
+    }
+
+    #[test]
+    fn negative_total_wind_is_an_error() {
+        let m = AeroTorque::new(Turbine::paper_1p5mw())
+            .unwrap()
+            .with_disturbance(HarmonicWind {
+                amplitude_m_s: 20.0,
+                frequency_hz: 0.1,
+                phase_rad: -std::f64::consts::FRAC_PI_2,
+            });
+        let e = m.torque(0.0, None).unwrap_err();
+        assert!(matches!(e, WindError::NonPositiveWind { .. }), "{e}");
+        assert!(
+            AeroTorque::new(Turbine::paper_1p5mw())
+                .unwrap()
+                .with_constant_wind(-3.0)
+                .is_err()
+        );
+    }
+}

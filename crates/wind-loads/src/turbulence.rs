@@ -1,0 +1,354 @@
+//! Turbulence by harmonic superposition (paper Eq. 14; physics.md §3.2).
+//!
+//! ```text
+//! v(t) = V₀ (1 + Σᵢ Aᵢ sin(ωᵢ t + φᵢ)),   Aᵢ = √(2 S_u(fᵢ) Δf) / V₀,   ωᵢ = 2π fᵢ
+//! ```
+//! (spectral representation, Shinozuka & Deodatis 1991), with the one-sided
+//! PSD `S_u` in (m/s)²/Hz. The `N` lines are equally spaced and include both
+//! band edges: `fᵢ = f_min + i Δf`, `i = 0 … N−1`, `Δf = (f_max − f_min)/(N − 1)`
+//! (the grid of physics.md's example: 100 lines 0.1, 0.2, …, 10 Hz). Each line
+//! carries the variance `S_u(fᵢ) Δf` of the band `fᵢ ± Δf/2`. The phases
+//! `φᵢ = 2π uᵢ` come from [`SplitMix64`](crate::rng::SplitMix64) seeded with
+//! [`TurbulenceParams::seed`], drawn in line order, so a seed gives the same
+//! series on every machine and thread count.
+
+use std::f64::consts::PI;
+
+use crate::error::{Result, WindError, positive};
+use crate::rng::SplitMix64;
+use crate::series::WindSpeed;
+
+/// Longitudinal turbulence spectrum (one-sided, in f; physics.md §3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Spectrum {
+    /// Dryden (MIL-F-8785C form): `S = σ² (4L/V) / (1 + (2π f L/V)²)`.
+    #[default]
+    Dryden,
+    /// von Kármán: `S = σ² (4L/V) / (1 + 70.8 (f L/V)²)^(5/6)`.
+    VonKarman,
+    /// Kaimal (IEC 61400-1): `S = σ² (4L/V) / (1 + 6 f L/V)^(5/3)`.
+    Kaimal,
+}
+
+impl Spectrum {
+    /// One-sided PSD (m/s)²/Hz at frequency `f` (Hz) for standard deviation
+    /// `sigma` (m/s), length scale `length` (m) and mean speed `v0` (m/s).
+    pub fn psd(self, f: f64, sigma: f64, length: f64, v0: f64) -> f64 {
+        let s0 = sigma * sigma * 4.0 * length / v0;
+        let n = f * length / v0;
+        match self {
+            Spectrum::Dryden => s0 / (1.0 + (2.0 * PI * n).powi(2)),
+            Spectrum::VonKarman => s0 / (1.0 + 70.8 * n * n).powf(5.0 / 6.0),
+            Spectrum::Kaimal => s0 / (1.0 + 6.0 * n).powf(5.0 / 3.0),
+        }
+    }
+
+    /// Name (`"dryden"`, `"von_karman"`, `"kaimal"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Spectrum::Dryden => "dryden",
+            Spectrum::VonKarman => "von_karman",
+            Spectrum::Kaimal => "kaimal",
+        }
+    }
+}
+
+/// IEC 61400-1 turbulence category (reference intensity `I_ref` at 15 m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IecClass {
+    /// Category A+ (`I_ref = 0.18`, IEC 61400-1 ed. 4).
+    APlus,
+    /// Category A (`I_ref = 0.16`).
+    A,
+    /// Category B (`I_ref = 0.14`).
+    B,
+    /// Category C (`I_ref = 0.12`).
+    C,
+}
+
+impl IecClass {
+    /// Reference turbulence intensity `I_ref` (-).
+    pub fn i_ref(self) -> f64 {
+        match self {
+            IecClass::APlus => 0.18,
+            IecClass::A => 0.16,
+            IecClass::B => 0.14,
+            IecClass::C => 0.12,
+        }
+    }
+}
+
+/// Parameters of a synthesised turbulent wind (plain data).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbulenceParams {
+    /// Mean wind speed V₀ at hub height (m/s).
+    pub mean_speed_m_s: f64,
+    /// Spectrum shape.
+    pub spectrum: Spectrum,
+    /// Turbulence intensity σ_u / V₀ (-).
+    pub intensity: f64,
+    /// Length scale L of the spectrum formula (m).
+    pub length_scale_m: f64,
+    /// Lowest harmonic frequency (Hz).
+    pub f_min_hz: f64,
+    /// Highest harmonic frequency (Hz).
+    pub f_max_hz: f64,
+    /// Number of harmonics N (≥ 2).
+    pub n_harmonics: usize,
+    /// Seed of the phase generator.
+    pub seed: u64,
+}
+
+impl Default for TurbulenceParams {
+    /// physics.md §3.2 example: Dryden, V₀ = 15 m/s, σ_u = 0.12 V₀,
+    /// L = 340.2 m (the IEC Kaimal scale 8.1·0.7·min(80, 60) m), the paper's
+    /// band 0.1–10 Hz with 100 lines, seed 2019.
+    fn default() -> Self {
+        TurbulenceParams {
+            mean_speed_m_s: 15.0,
+            spectrum: Spectrum::Dryden,
+            intensity: 0.12,
+            length_scale_m: 340.2,
+            f_min_hz: 0.1,
+            f_max_hz: 10.0,
+            n_harmonics: 100,
+            seed: 2019,
+        }
+    }
+}
+
+impl TurbulenceParams {
+    /// IEC 61400-1 normal turbulence model defaults for mean speed `v0` (m/s)
+    /// at hub height `hub_height` (m): `σ_u = I_ref (0.75 V₀ + 5.6)` (NTM,
+    /// clause 6.3.2.3), `Λ₁ = 0.7 min(z, 60 m)`, length scale
+    /// `8.1 Λ₁` for Kaimal (Annex C), `3.5 Λ₁` for von Kármán (isotropic
+    /// model of IEC 61400-1 ed. 2 Annex B) and, as an assumption (no IEC
+    /// value exists), `8.1 Λ₁` for Dryden. Band and lines as [`Default`].
+    pub fn iec_ntm(v0: f64, hub_height: f64, class: IecClass, spectrum: Spectrum) -> Self {
+        let lambda1 = 0.7 * hub_height.min(60.0);
+        let length = match spectrum {
+            Spectrum::Kaimal | Spectrum::Dryden => 8.1 * lambda1,
+            Spectrum::VonKarman => 3.5 * lambda1,
+        };
+        let sigma = class.i_ref() * (0.75 * v0 + 5.6);
+        TurbulenceParams {
+            mean_speed_m_s: v0,
+            spectrum,
+            intensity: sigma / v0,
+            length_scale_m: length,
+            ..TurbulenceParams::default()
+        }
+    }
+
+    /// Check ranges: V₀, L > 0, 0 ≤ I < 1, 0 ≤ f_min < f_max, N ≥ 2.
+    pub fn validate(&self) -> Result<()> {
+        positive("mean_speed_m_s", self.mean_speed_m_s)?;
+        positive("length_scale_m", self.length_scale_m)?;
+        if !(self.intensity.is_finite() && (0.0..1.0).contains(&self.intensity)) {
+            return Err(WindError::InvalidParameter {
+                name: "intensity",
+                value: self.intensity,
+                reason: "turbulence intensity must lie in [0, 1)".into(),
+            });
+        }
+        if !(self.f_min_hz.is_finite() && self.f_min_hz >= 0.0) {
+            return Err(WindError::InvalidParameter {
+                name: "f_min_hz",
+                value: self.f_min_hz,
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        if !(self.f_max_hz.is_finite() && self.f_max_hz > self.f_min_hz) {
+            return Err(WindError::InvalidParameter {
+                name: "f_max_hz",
+                value: self.f_max_hz,
+                reason: format!("must be finite and > f_min_hz = {}", self.f_min_hz),
+            });
+        }
+        if self.n_harmonics < 2 {
+            return Err(WindError::InvalidParameter {
+                name: "n_harmonics",
+                value: self.n_harmonics as f64,
+                reason: "at least 2 harmonics are needed".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// σ_u (m/s).
+    pub fn sigma(&self) -> f64 {
+        self.intensity * self.mean_speed_m_s
+    }
+
+    /// Line spacing Δf (Hz).
+    pub fn delta_f(&self) -> f64 {
+        (self.f_max_hz - self.f_min_hz) / (self.n_harmonics.max(2) - 1) as f64
+    }
+
+    /// Target one-sided PSD (m/s)²/Hz at `f` (Hz).
+    pub fn target_psd(&self, f: f64) -> f64 {
+        self.spectrum
+            .psd(f, self.sigma(), self.length_scale_m, self.mean_speed_m_s)
+    }
+}
+
+/// A synthesised turbulent wind speed (Eq. 14), frozen at construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Turbulence {
+    params: TurbulenceParams,
+    /// Line frequencies (Hz).
+    freqs: Vec<f64>,
+    /// Angular frequencies (rad/s).
+    omegas: Vec<f64>,
+    /// Relative amplitudes Aᵢ (-).
+    amps: Vec<f64>,
+    /// Phases φᵢ (rad).
+    phases: Vec<f64>,
+}
+
+impl Turbulence {
+    /// Build the harmonics from validated parameters.
+    pub fn new(params: TurbulenceParams) -> Result<Self> {
+        params.validate()?;
+        let n = params.n_harmonics;
+        let df = params.delta_f();
+        let mut rng = SplitMix64::new(params.seed);
+        let mut freqs = Vec::with_capacity(n);
+        let mut amps = Vec::with_capacity(n);
+        let mut phases = Vec::with_capacity(n);
+        for i in 0..n {
+            let f = params.f_min_hz + i as f64 * df;
+            freqs.push(f);
+            amps.push((2.0 * params.target_psd(f) * df).sqrt() / params.mean_speed_m_s);
+            phases.push(2.0 * PI * rng.next_f64());
+        }
+        let omegas = freqs.iter().map(|f| 2.0 * PI * f).collect();
+        Ok(Turbulence {
+            params,
+            freqs,
+            omegas,
+            amps,
+            phases,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &TurbulenceParams {
+        &self.params
+    }
+
+    /// Line frequencies fᵢ (Hz).
+    pub fn frequencies(&self) -> &[f64] {
+        &self.freqs
+    }
+
+    /// Relative amplitudes Aᵢ (-).
+    pub fn amplitudes(&self) -> &[f64] {
+        &self.amps
+    }
+
+    /// Phases φᵢ (rad).
+    pub fn phases(&self) -> &[f64] {
+        &self.phases
+    }
+
+    /// Variance of the synthesised speed, `Σ (V₀ Aᵢ)²/2` (m/s)².
+    pub fn variance(&self) -> f64 {
+        let v0 = self.params.mean_speed_m_s;
+        self.amps.iter().map(|a| 0.5 * (v0 * a).powi(2)).sum()
+    }
+
+    /// Wind speed v(t) (m/s) at time `t` (s), Eq. 14 (may be ≤ 0 for
+    /// unphysically strong turbulence; [`WindSpeed::speed`] rejects that).
+    pub fn value(&self, t: f64) -> f64 {
+        let mut s = 0.0;
+        for i in 0..self.amps.len() {
+            s += self.amps[i] * (self.omegas[i] * t + self.phases[i]).sin();
+        }
+        self.params.mean_speed_m_s * (1.0 + s)
+    }
+}
+
+impl WindSpeed for Turbulence {
+    fn speed(&self, t: f64) -> Result<f64> {
+        let v = self.value(t);
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(WindError::NonPositiveWind {
+                value: v,
+                time: t,
+                origin: " (synthesised turbulence; lower the intensity)".into(),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spectra_share_zero_frequency_limit() {
+        for s in [Spectrum::Dryden, Spectrum::VonKarman, Spectrum::Kaimal] {
+            let p = s.psd(0.0, 2.0, 100.0, 10.0);
+            assert!((p - 4.0 * 4.0 * 100.0 / 10.0).abs() < 1e-12, "{}", s.name());
+        }
+    }
+
+    #[test]
+    fn same_seed_same_series_other_seed_differs() {
+        let a = Turbulence::new(TurbulenceParams::default()).unwrap();
+        let b = Turbulence::new(TurbulenceParams::default()).unwrap();
+        let c = Turbulence::new(TurbulenceParams {
+            seed: 7,
+            ..TurbulenceParams::default()
+        })
+        .unwrap();
+        for i in 0..100 {
+            let t = 0.37 * i as f64;
+            assert_eq!(a.value(t).to_bits(), b.value(t).to_bits());
+        }
+        assert_ne!(a.phases(), c.phases());
+    }
+
+    #[test]
+    fn invalid_parameters_are_rejected() {
+        for p in [
+            TurbulenceParams {
+                mean_speed_m_s: 0.0,
+                ..Default::default()
+            },
+            TurbulenceParams {
+                mean_speed_m_s: -3.0,
+                ..Default::default()
+            },
+            TurbulenceParams {
+                intensity: 1.5,
+                ..Default::default()
+            },
+            TurbulenceParams {
+                f_max_hz: 0.05,
+                ..Default::default()
+            },
+            TurbulenceParams {
+                n_harmonics: 1,
+                ..Default::default()
+            },
+            TurbulenceParams {
+                length_scale_m: f64::NAN,
+                ..Default::default()
+            },
+        ] {
+            assert!(Turbulence::new(p).is_err());
+        }
+    }
+
+    #[test]
+    fn iec_ntm_values() {
+        // IEC 61400-1 NTM: σ = I_ref (0.75 V + 5.6); Λ₁ = 0.7·min(80, 60) = 42 m.
+        let p = TurbulenceParams::iec_ntm(15.0, 80.0, IecClass::B, Spectrum::Kaimal);
+        assert!((p.sigma() - 0.14 * (0.75 * 15.0 + 5.6)).abs() < 1e-12);
+        assert!((p.length_scale_m - 8.1 * 42.0).abs() < 1e-9);
+    }
+}

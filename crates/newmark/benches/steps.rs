@@ -1,0 +1,2 @@
+//! Steps-per-second benchmarks (filled in below).
+fn main() {}

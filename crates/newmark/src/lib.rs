@@ -1,0 +1,64 @@
+//! # newmark
+//!
+//! Implicit time integration of second-order structural dynamics
+//! `M ü + C u̇ + K(t) u = F(t)` with time-varying stiffness, for anyone with
+//! second-order equations: nothing here knows about gears or wind.
+//!
+//! ## Goals
+//! * Newmark-family schemes as named presets ([`Scheme`]): average
+//!   acceleration (γ = ½, β = ¼), linear acceleration, HHT-α and
+//!   generalized-α (ρ∞) — one implementation, [`NewmarkIntegrator`],
+//!   implementing [`fe_core::integrator::Integrator`].
+//! * The integrator reaches the system only through
+//!   [`fe_core::integrator::SecondOrderSystem`] (implicit solve and
+//!   residual); it never assembles anything.
+//! * Systems: [`DenseSystem`] (reduced models, refactoring when K(t)
+//!   changes), [`SparseSystem`] (full FE models, factorization reused while K
+//!   is constant), [`LowRankSystem`] (`K₀ + Σ k_m(t) α_m α_mᵀ` by
+//!   Sherman–Morrison–Woodbury over a dense, sparse or diagonal constant
+//!   part, never refactoring) and [`ModalSystem`] (diagonalised reduced
+//!   models, O(r·m) per step).
+//! * A driver [`simulate`] with constant step, consistent initial
+//!   acceleration, output decimation, channel callbacks, restart, NaN and
+//!   divergence errors naming DOF and time, and a step-size warning.
+//! * Damping helpers: [`Rayleigh`] from two frequencies, modal damping.
+//!
+//! ## Non-goals
+//! Variable step size, nonlinear (Newton) iterations, explicit schemes,
+//! first-order systems.
+//!
+//! ## References
+//! `shared/reference/physics.md` §8 (Newmark, Woodbury updates, step size)
+//! and §11 (HHT-α, generalized-α); Newmark (1959) J. Eng. Mech. Div. 85;
+//! Hilber, Hughes & Taylor (1977) Earthq. Eng. Struct. Dyn. 5:283;
+//! Chung & Hulbert (1993) J. Appl. Mech. 60:371; Hager (1989) SIAM Rev.
+//! 31:221 (updating the inverse of a matrix).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod damping;
+pub mod dense;
+pub mod driver;
+pub mod error;
+pub mod lowrank;
+pub mod modal;
+pub mod scheme;
+pub mod sparse;
+mod util;
+pub mod validation;
+
+pub use damping::{Rayleigh, modal_damping_matrix};
+pub use dense::{DenseStiffnessFn, DenseSystem, SolveStats};
+pub use driver::{Channel, ChannelFn, InitialState, RunOptions, RunResult, State, simulate};
+pub use error::{NewmarkError, Result};
+pub use lowrank::SparseBase;
+pub use lowrank::{
+    ConstantPart, DenseBase, DiagonalBase, LowRankSystem, RankOneTerm, assemble_dense_stiffness,
+    dense_spd_solve,
+};
+pub use modal::{ModalDamping, ModalSystem, Modes, dense_modes};
+pub use scheme::{NewmarkIntegrator, Scheme, SchemeParams, amplification_spectral_radius};
+pub use sparse::SparseSystem;
+pub use util::{TimeFn, zero_load};

@@ -1,7 +1,48 @@
 //! # platform
 //!
-//! Floating-platform excitation of a wind-turbine drive train (work in progress).
+//! Floating-platform excitation of a wind-turbine drive train, after
+//! Li et al. (2019), *Flexible dynamic modeling and analysis of drive train
+//! for offshore floating wind turbine*, Renewable Energy,
+//! doi:10.1016/j.renene.2019.06.116, §3.2.3 (Eq. 18), with physics.md §4
+//! (relative wind, base excitation) and §11 (axis conventions).
+//!
+//! **Goals**
+//! * [`motion`]: prescribed 6-DOF platform motion at a reference point:
+//!   harmonics `x = A cos 2πft` of any DOFs in any combination, and user time
+//!   series from CSV (header naming the columns) interpolated by natural
+//!   cubic splines so that accelerations exist;
+//! * [`openfast`]: OpenFAST `.out` reader (channels by name, unit conversion
+//!   to SI): platform motions, rotor speed, low-speed-shaft torque;
+//! * [`relative_wind`]: the hub's relative-wind disturbance (Eq. 18) that the
+//!   aerodynamic torque of `wind-loads` takes as an additive wind function;
+//! * [`base`]: the inertial base-excitation load `−M R g̈` on the drive-train
+//!   DOFs (optional centripetal term and gravity in nacelle axes), as an
+//!   [`fe_core::Excitation`].
+//!
+//! **Non-goals**: hydrodynamics or mooring (the motion is prescribed, e.g.
+//! by OpenFAST), large-rotation kinematics of the drive train (small angles),
+//! gyroscopic coupling with the rotor spin, the aerodynamic torque itself
+//! (`wind-loads`). This crate knows nothing of `wind-loads`; `drivetrain`
+//! composes the two.
+//!
+//! **References**: physics.md §4.1–4.2; Jonkman et al., OpenFAST
+//! documentation (output channel lists of ElastoDyn); de Boor, *A Practical
+//! Guide to Splines* (natural cubic spline).
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
+
+pub mod base;
+pub mod error;
+pub mod motion;
+pub mod openfast;
+pub mod relative_wind;
+pub mod spline;
+pub mod validation;
+
+pub use base::{BaseExcitation, Gravity};
+pub use error::{PlatformError, Result};
+pub use motion::{Harmonic, MotionSeries, MotionState, PlatformDof, PlatformMotion};
+pub use openfast::{ChannelSeries, OpenFastOutput};
+pub use relative_wind::RelativeWind;

@@ -389,6 +389,70 @@ mod tests {
         assert!((s_i - l.base_radius_i_m * v.pressure_angle_rad.tan()).abs() < 1e-13);
     }
 
+    /// Independent check of the contact normal (physics.md §1.2 step 6,
+    /// mesh_check.py §6): differentiate an explicit involute helicoid of gear
+    /// i (κ = +1 flank, hand H) at the pitch point; its unit normal must equal
+    /// `cos β_b e_t − H κ sin β_b e_z`. Central differences with h = 1e-6 m on
+    /// an O(1) surface: truncation ~h² = 1e-12, round-off ~1e-16/h = 1e-10.
+    #[test]
+    fn normal_matches_explicit_involute_helicoid() {
+        let rb = 0.5;
+        let phi = 21.17f64.to_radians();
+        let bb = (20f64.to_radians().sin() * 20f64.to_radians().cos()).asin();
+        for hand in [Hand::Right, Hand::Left] {
+            let h = hand.sign();
+            let th0 = -phi + phi.tan();
+            let u0 = phi.tan();
+            let surf = |u: f64, z: f64| -> [f64; 3] {
+                let th = th0 - u;
+                let p = [
+                    rb * th.cos() - rb * u * th.sin(),
+                    rb * th.sin() + rb * u * th.cos(),
+                ];
+                let a = h * z * bb.tan() / rb;
+                [
+                    a.cos() * p[0] - a.sin() * p[1],
+                    a.sin() * p[0] + a.cos() * p[1],
+                    z,
+                ]
+            };
+            let d = 1e-6;
+            let xu = scale(0.5 / d, sub(surf(u0 + d, 0.0), surf(u0 - d, 0.0)));
+            let xz = scale(0.5 / d, sub(surf(u0, d), surf(u0, -d)));
+            let mut nn = cross(xu, xz);
+            nn = scale(1.0 / norm(nn), nn);
+            let et = [phi.sin(), phi.cos(), 0.0];
+            if dot(nn, et) < 0.0 {
+                nn = scale(-1.0, nn);
+            }
+            // the same configuration through mesh_vector: gear i at the origin,
+            // pitch point on +x (e_c = x, e_τ = y) gives e_t = (sin φ, cos φ, 0)
+            let rbj = 0.2;
+            let r_i = rb / phi.cos();
+            let l = MeshLayout {
+                kind: MeshKind::External,
+                centre_i_m: [0.0; 3],
+                centre_j_m: [r_i + rbj / phi.cos(), 0.0, 0.0],
+                axis: [0.0, 0.0, 1.0],
+                pitch_radius_i_m: r_i,
+                base_radius_i_m: rb,
+                base_radius_j_m: rbj,
+                flank: Flank::Positive,
+                hand_i: hand,
+                projection_helix_angle_rad: bb,
+            };
+            let v = mesh_vector(&l, 0).unwrap();
+            for k in 0..3 {
+                assert!((v.line_of_action[k] - et[k]).abs() < 1e-14);
+                assert!(
+                    (v.normal[k] - nn[k]).abs() < 1e-8,
+                    "{hand:?} {k}: {:?} vs {nn:?}",
+                    v.normal
+                );
+            }
+        }
+    }
+
     #[test]
     fn rejects_bad_layouts() {
         let mut l = layout(MeshKind::External, Flank::Positive, Hand::Left, 0.3);

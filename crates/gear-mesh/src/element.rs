@@ -316,3 +316,128 @@ impl<S: MeshStiffness> Element for MeshElement<S> {
         "helical-mesh"
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::alpha::{Flank, MeshKind, MeshLayout};
+    use crate::geometry::Hand;
+    use crate::stiffness::{ConstantStiffness, TableStiffness};
+
+    fn layout() -> MeshLayout {
+        let phi = 0.37f64;
+        let (rbi, rbj) = (0.3, 0.1);
+        MeshLayout {
+            kind: MeshKind::External,
+            centre_i_m: [0.0; 3],
+            centre_j_m: [(rbi + rbj) / phi.cos(), 0.0, 0.0],
+            axis: [0.0, 0.0, 1.0],
+            pitch_radius_i_m: rbi / phi.cos(),
+            base_radius_i_m: rbi,
+            base_radius_j_m: rbj,
+            flank: Flank::Positive,
+            hand_i: Hand::Left,
+            projection_helix_angle_rad: 0.33,
+        }
+    }
+
+    fn el(k: f64) -> MeshElement {
+        MeshElement::new(
+            3,
+            [0, 1],
+            &layout(),
+            ConstantStiffness::new(k).unwrap().into(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn stiffness_is_k_alpha_alpha_t() {
+        let e = el(2e9);
+        let mut out = vec![0.0; 144];
+        e.stiffness(&mut out).unwrap();
+        let a = e.alpha();
+        for i in 0..12 {
+            for j in 0..12 {
+                assert_eq!(out[12 * j + i], a[i] * (2e9 * a[j]));
+            }
+        }
+        assert_eq!(e.n_dofs(), 12);
+        assert_eq!(e.type_name(), "helical-mesh");
+        // wrong buffer size is an error naming the mesh
+        let mut small = vec![0.0; 100];
+        match e.stiffness(&mut small) {
+            Err(CoreError::Element { element, .. }) => assert_eq!(element, 3),
+            other => panic!("{other:?}"),
+        }
+        // no damping by default
+        assert!(!e.damping(&mut out).unwrap());
+    }
+
+    #[test]
+    fn damping_and_time_variation() {
+        let t = TableStiffness::new(vec![0.0, 0.5], vec![1e9, 3e9]).unwrap();
+        let mut e = MeshElement::new(0, [4, 9], &layout(), StiffnessModel::from(t))
+            .unwrap()
+            .with_damping(1e4)
+            .unwrap();
+        assert_eq!(e.nodes(), &[4, 9]);
+        let mut c = vec![0.0; 144];
+        assert!(e.damping(&mut c).unwrap());
+        assert!((c[0] - 1e4 * e.alpha()[0].powi(2)).abs() < 1e-9);
+        e.set_position(0.25);
+        assert!((e.current_k() - 2e9).abs() < 1e-3);
+        e.set_position(3.5);
+        assert!((e.current_k() - 3e9).abs() < 1e-3);
+        assert!(
+            MeshElement::new(
+                0,
+                [1, 1],
+                &layout(),
+                StiffnessModel::from(ConstantStiffness::new(1.0).unwrap())
+            )
+            .is_err()
+        );
+        assert!(el(1.0).with_damping(-1.0).is_err());
+    }
+
+    #[test]
+    fn separation_zeroes_force_and_stiffness_when_open() {
+        let mut e = el(1e9).with_contact(ToothContact::Separation);
+        let a = *e.alpha();
+        let mut q = [0.0; 12];
+        // displacement along α: δ = |α|² s
+        let a2: f64 = a.iter().map(|x| x * x).sum();
+        for k in 0..12 {
+            q[k] = 1e-6 * a[k];
+        }
+        assert!((e.deflection(&q) - 1e-6 * a2).abs() < 1e-18);
+        assert!(e.update_contact(&q));
+        assert!((e.force(&q) - 1e9 * 1e-6 * a2).abs() < 1e-6);
+        let qn = q.map(|x| -x);
+        assert_eq!(e.force(&qn), 0.0);
+        assert!(!e.update_contact(&qn));
+        let mut out = vec![1.0; 144];
+        e.stiffness(&mut out).unwrap();
+        assert!(out.iter().all(|&x| x == 0.0));
+        // linear contact keeps the tensile force
+        let mut lin = el(1e9);
+        assert!(lin.update_contact(&qn));
+        assert!(lin.force(&qn) < 0.0);
+    }
+
+    #[test]
+    fn transmission_error_load() {
+        let e = el(1e9).with_transmission_error(TransmissionError::Constant(5e-6));
+        let mut f = [0.0; 12];
+        e.add_transmission_error_load(&mut f);
+        for k in 0..12 {
+            assert!((f[k] + 1e9 * 5e-6 * e.alpha()[k]).abs() < 1e-9);
+        }
+        // deflection includes e
+        assert!((e.deflection(&[0.0; 12]) - 5e-6).abs() < 1e-20);
+        let h = TransmissionError::Harmonics(vec![(1, 2e-6, 0.0), (2, 1e-6, 0.5)]);
+        assert!((h.at(0.0) - (2e-6 + 1e-6 * 0.5f64.cos())).abs() < 1e-18);
+        assert!((h.at(0.3) - h.at(1.3)).abs() < 1e-18);
+    }
+}

@@ -33,6 +33,9 @@ pub mod integrator;
 pub mod linalg;
 pub mod mesh;
 pub mod modal;
+pub mod output;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod sparse;
 pub mod substructure;
 #[cfg(feature = "test-support")]

@@ -120,7 +120,10 @@ pub struct ModalResult {
     pub eigenvalues: Vec<f64>,
     /// Mode shapes, one `Vec` of length n per mode.
     pub modes: Vec<Vec<f64>>,
-    /// Relative residuals `‖Kφ − λMφ‖ / max(‖Kφ‖, |λ|‖Mφ‖, tiny)` per mode.
+    /// Backward errors `‖Kφ − λMφ‖ / ((‖K‖ + |λ|‖M‖)‖φ‖)` per mode
+    /// (∞-norms of the matrices, 2-norms of vectors; Higham & Higham, SIAM
+    /// J. Matrix Anal. Appl. 20, 1998): the relative perturbation of K and M
+    /// for which the pair is exact. Meaningful for rigid-body modes too.
     pub residuals: Vec<f64>,
     /// Largest `|φᵢᵀ M φⱼ − δᵢⱼ|`.
     pub orthogonality_error: f64,
@@ -173,11 +176,28 @@ pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<
             index: i,
         });
     }
+    if let Some(i) = m.diag().iter().position(|&d| !(d > 0.0)) {
+        return Err(CoreError::NotPositiveDefinite {
+            what: "the mass matrix",
+            detail: format!(
+                ": diagonal entry {i} is {} (massless DOFs are not supported: give them inertia or condense them out)",
+                m.get(i, i)
+            ),
+        });
+    }
+    for (what, a) in [("K", k), ("M", m)] {
+        let asym = a.asymmetry();
+        if asym > 1e-10 {
+            return Err(CoreError::InvalidArgument(format!(
+                "{what} is not symmetric (relative asymmetry {asym:.2e})"
+            )));
+        }
+    }
     let dense = opts
         .dense
         .unwrap_or(n <= DENSE_LIMIT || opts.modes * 3 >= n);
     let mut res = if dense {
-        dense_modes(k, m, opts.modes.min(n))?
+        dense_modes(k, m, opts.modes.min(n), opts.shift)?
     } else {
         lanczos_modes(k, m, opts)?
     };
@@ -185,24 +205,55 @@ pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<
     Ok(res)
 }
 
+/// Rayleigh-quotient refinement, M-normalisation, residuals and
+/// orthogonality. The Rayleigh quotient `φᵀKφ/φᵀMφ` has an error quadratic
+/// in the eigenvector error, whereas `σ + 1/θ` (Lanczos) or the dense
+/// eigenvalue carry absolute errors of order ε·λ_max: for rigid-body modes
+/// (λ = 0) that difference is the one between 10⁻¹ Hz and 10⁻⁶ Hz.
 fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     let n = k.nrows();
     let mut kx = vec![0.0; n];
     let mut mx = vec![0.0; n];
+    for (phi, lam) in res.modes.iter_mut().zip(res.eigenvalues.iter_mut()) {
+        k.matvec(phi, &mut kx);
+        m.matvec(phi, &mut mx);
+        let mm = dot(phi, &mx);
+        if mm > 0.0 {
+            *lam = dot(phi, &kx) / mm;
+            let s = 1.0 / mm.sqrt();
+            phi.iter_mut().for_each(|v| *v *= s);
+        }
+    }
+    let mut order: Vec<usize> = (0..res.eigenvalues.len()).collect();
+    order.sort_by(|&a, &b| res.eigenvalues[a].total_cmp(&res.eigenvalues[b]));
+    res.eigenvalues = order.iter().map(|&i| res.eigenvalues[i]).collect();
+    let mut modes = std::mem::take(&mut res.modes);
+    res.modes = order
+        .iter()
+        .map(|&i| std::mem::take(&mut modes[i]))
+        .collect();
+    let norm_inf = |a: &CscMatrix| -> f64 {
+        let mut rows = vec![0.0f64; a.nrows()];
+        for j in 0..a.ncols() {
+            for p in a.col_ptr()[j]..a.col_ptr()[j + 1] {
+                rows[a.row_idx()[p]] += a.values()[p].abs();
+            }
+        }
+        rows.into_iter().fold(0.0, f64::max)
+    };
+    let (nk_inf, nm_inf) = (norm_inf(k), norm_inf(m));
     res.residuals.clear();
     let mut mphi: Vec<Vec<f64>> = Vec::with_capacity(res.modes.len());
     for (phi, &lam) in res.modes.iter().zip(&res.eigenvalues) {
         k.matvec(phi, &mut kx);
         m.matvec(phi, &mut mx);
-        let nk = norm(&kx);
-        let nm = norm(&mx) * lam.abs();
         let r: f64 = kx
             .iter()
             .zip(&mx)
             .map(|(a, b)| (a - lam * b).powi(2))
             .sum::<f64>()
             .sqrt();
-        let scale = nk.max(nm).max(f64::MIN_POSITIVE);
+        let scale = ((nk_inf + lam.abs() * nm_inf) * norm(phi)).max(f64::MIN_POSITIVE);
         res.residuals.push(r / scale);
         mphi.push(mx.clone());
     }
@@ -216,25 +267,41 @@ fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     res.orthogonality_error = worst;
 }
 
-/// Dense path: `M = L Lᵀ`, `C = L⁻¹ K L⁻ᵀ`, `C y = λ y`, `φ = L⁻ᵀ y`.
-pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalResult> {
+/// Dense path in shift-invert form: `K − σM = L Lᵀ` (σ < 0), then the
+/// standard symmetric problem `L⁻¹ M L⁻ᵀ y = θ y` with `θ = 1/(λ − σ)`,
+/// `φ = L⁻ᵀ y`; the wanted lowest λ are the largest θ, which a symmetric
+/// eigensolver resolves to relative accuracy ε, so low and rigid-body
+/// modes stay accurate even when `λ_max/λ_min` is 10¹⁵ (the direct
+/// `M = LLᵀ` reduction loses them to ε·λ_max).
+pub fn dense_modes(
+    k: &CscMatrix,
+    m: &CscMatrix,
+    modes: usize,
+    shift: Option<f64>,
+) -> Result<ModalResult> {
     let n = k.nrows();
-    let kd = Mat::<f64>::from_fn(n, n, |i, j| k.get(i, j));
+    let sigma = shift.unwrap_or_else(|| default_shift(k, m));
+    if sigma >= 0.0 || !sigma.is_finite() {
+        return Err(CoreError::InvalidArgument(format!(
+            "the shift must be negative and finite, got {sigma}"
+        )));
+    }
+    let a = Mat::<f64>::from_fn(n, n, |i, j| k.get(i, j) - sigma * m.get(i, j));
     let md = Mat::<f64>::from_fn(n, n, |i, j| m.get(i, j));
-    let llt = md
+    let llt = a
         .llt(Side::Lower)
         .map_err(|e| CoreError::NotPositiveDefinite {
-            what: "the mass matrix",
+            what: "K − σM (is M positive definite? are there mechanisms?)",
             detail: format!(": {e:?}"),
         })?;
     let l = llt.L();
-    // C = L^{-1} K L^{-T}: solve L X = K, then L C = X^T (C symmetric).
-    let mut x = kd.clone();
+    // B = L⁻¹ M L⁻ᵀ: solve L X = M, then L B = Xᵀ (B symmetric).
+    let mut x = md;
     l.solve_lower_triangular_in_place(x.as_mut());
-    let mut c = x.transpose().to_owned();
-    l.solve_lower_triangular_in_place(c.as_mut());
-    let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let evd = c
+    let mut b = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(b.as_mut());
+    let b = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (b[(i, j)] + b[(j, i)]));
+    let evd = b
         .self_adjoint_eigen(Side::Lower)
         .map_err(|e| CoreError::NotConverged {
             method: "dense symmetric eigensolver",
@@ -244,9 +311,10 @@ pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalRe
     let s = evd.S().column_vector();
     let u = evd.U();
     let want = modes.min(n);
-    let mut y = Mat::<f64>::from_fn(n, want, |i, j| u[(i, j)]);
+    // largest θ first
+    let mut y = Mat::<f64>::from_fn(n, want, |i, j| u[(i, n - 1 - j)]);
     l.transpose().solve_upper_triangular_in_place(y.as_mut());
-    let eigenvalues = (0..want).map(|j| s[j]).collect();
+    let eigenvalues = (0..want).map(|j| sigma + 1.0 / s[n - 1 - j]).collect();
     let modes_v = (0..want)
         .map(|j| (0..n).map(|i| y[(i, j)]).collect())
         .collect();
@@ -258,6 +326,7 @@ pub fn dense_modes(k: &CscMatrix, m: &CscMatrix, modes: usize) -> Result<ModalRe
         sturm: None,
         stats: ModalStats {
             dense: true,
+            factorizations: 1,
             ..Default::default()
         },
     })

@@ -210,3 +210,147 @@ pub fn check_rotation_invariance(
     }
     Ok(())
 }
+
+/// Validation cases (`validation/cases/<case>/case.toml`), shared by every
+/// crate's tests and by `cargo xtask validate`.
+pub mod cases {
+    use std::collections::BTreeMap;
+    use std::path::{Path, PathBuf};
+
+    /// One `[[check]]` of a case.
+    #[derive(Debug, Clone, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Check {
+        /// Quantity key the runner returns.
+        pub quantity: String,
+        /// Reference value.
+        pub reference: f64,
+        /// Tolerance (absolute, or relative when `relative`).
+        pub tolerance: f64,
+        /// Whether the tolerance is relative to |reference|.
+        #[serde(default)]
+        pub relative: bool,
+        /// Where the reference comes from.
+        pub source: String,
+    }
+
+    /// A validation case.
+    #[derive(Debug, Clone, serde::Deserialize)]
+    pub struct Case {
+        /// One-line description.
+        pub title: String,
+        /// `<crate>/<name>` of the runner.
+        pub runner: String,
+        /// Provenance and explanations.
+        #[serde(default)]
+        pub notes: String,
+        /// The checks.
+        #[serde(default, rename = "check")]
+        pub checks: Vec<Check>,
+    }
+
+    /// Outcome of one check.
+    #[derive(Debug, Clone)]
+    pub struct Outcome {
+        /// The check.
+        pub check: Check,
+        /// Computed value (`None`: the runner did not return the quantity).
+        pub computed: Option<f64>,
+        /// Error (relative when the check is relative).
+        pub error: f64,
+        /// Pass or fail.
+        pub pass: bool,
+    }
+
+    /// The workspace's `validation/cases` folder (from a crate's manifest dir).
+    pub fn cases_dir(manifest_dir: &str) -> PathBuf {
+        Path::new(manifest_dir).join("../../validation/cases")
+    }
+
+    /// Read `dir/case.toml`.
+    pub fn load(dir: &Path) -> Result<Case, String> {
+        let p = dir.join("case.toml");
+        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+    }
+
+    /// Compare computed quantities with a case's checks.
+    pub fn evaluate(case: &Case, computed: &BTreeMap<String, f64>) -> Vec<Outcome> {
+        case.checks
+            .iter()
+            .map(|c| {
+                let v = computed.get(&c.quantity).copied();
+                let (error, pass) = match v {
+                    Some(v) if v.is_finite() => {
+                        let e = if c.relative {
+                            (v - c.reference).abs() / c.reference.abs().max(f64::MIN_POSITIVE)
+                        } else {
+                            (v - c.reference).abs()
+                        };
+                        (e, e <= c.tolerance)
+                    }
+                    _ => (f64::INFINITY, false),
+                };
+                Outcome {
+                    check: c.clone(),
+                    computed: v,
+                    error,
+                    pass,
+                }
+            })
+            .collect()
+    }
+
+    /// Run every case under `cases_dir` whose runner starts with `prefix/`
+    /// through `run`, and return a failure description for each failed check
+    /// (empty: all passed). Errors when no case matched, so a test over a
+    /// renamed folder cannot pass vacuously.
+    pub fn check_all(
+        cases_dir: &Path,
+        prefix: &str,
+        run: impl Fn(&str, &Path) -> Option<Result<BTreeMap<String, f64>, String>>,
+    ) -> Result<Vec<String>, String> {
+        let mut failures = Vec::new();
+        let mut matched = 0usize;
+        let mut dirs: Vec<PathBuf> = std::fs::read_dir(cases_dir)
+            .map_err(|e| format!("{}: {e}", cases_dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.join("case.toml").exists())
+            .collect();
+        dirs.sort();
+        for dir in dirs {
+            let case = load(&dir)?;
+            if !case.runner.starts_with(&format!("{prefix}/")) {
+                continue;
+            }
+            matched += 1;
+            match run(&case.runner, &dir) {
+                None => failures.push(format!("{}: runner {} unknown", dir.display(), case.runner)),
+                Some(Err(e)) => failures.push(format!("{}: {e}", dir.display())),
+                Some(Ok(values)) => {
+                    for o in evaluate(&case, &values) {
+                        if !o.pass {
+                            failures.push(format!(
+                                "{}: {} = {:?}, reference {} ± {}{} (error {:.3e})",
+                                dir.display(),
+                                o.check.quantity,
+                                o.computed,
+                                o.check.reference,
+                                o.check.tolerance,
+                                if o.check.relative { " (rel)" } else { "" },
+                                o.error
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        if matched == 0 {
+            return Err(format!(
+                "no validation case with runner prefix {prefix}/ in {}",
+                cases_dir.display()
+            ));
+        }
+        Ok(failures)
+    }
+}

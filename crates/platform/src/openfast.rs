@@ -191,7 +191,8 @@ impl OpenFastOutput {
         Self::parse(&text, &path.display().to_string())
     }
 
-    /// Write in the same format (tab-separated, `%.6e`-like numbers).
+    /// Write in the same format (tab-separated, numbers like OpenFAST's
+    /// `ES` edit descriptor with 7 significant digits: `1.500000E+01`).
     pub fn to_text(&self) -> String {
         let mut s = String::new();
         for h in &self.header {
@@ -204,11 +205,7 @@ impl OpenFastOutput {
         s.push('\n');
         let rows = self.columns.first().map_or(0, Vec::len);
         for r in 0..rows {
-            let row: Vec<String> = self
-                .columns
-                .iter()
-                .map(|c| format!("{:.6E}", c[r]))
-                .collect();
+            let row: Vec<String> = self.columns.iter().map(|c| fortran_es(c[r])).collect();
             s += &row.join("\t");
             s.push('\n');
         }
@@ -288,6 +285,21 @@ impl OpenFastOutput {
         } else {
             self.series("LSShftTq")
         }
+    }
+}
+
+/// `x` as `d.ddddddE±ee` (Fortran `ES14.6E2` style).
+fn fortran_es(x: f64) -> String {
+    let s = format!("{x:.6E}");
+    match s.split_once('E') {
+        Some((m, e)) => {
+            let (sign, digits) = match e.strip_prefix('-') {
+                Some(d) => ('-', d),
+                None => ('+', e),
+            };
+            format!("{m}E{sign}{digits:0>2}")
+        }
+        None => s,
     }
 }
 

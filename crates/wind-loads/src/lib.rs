@@ -51,4 +51,4 @@ pub use rotor::RotorGeometry;
 pub use series::{ConstantWind, FnWind, HarmonicWind, WindSeries, WindSpeed};
 pub use torque::{AeroTorque, AeroTorqueLoad, AzimuthSource, DisturbanceGain, TorqueComponents};
 pub use turbine::{HeierCp, OutsideRange, PowerCurve, PowerModel, Turbine};
-pub use turbulence::{IecClass, Spectrum, Turbulence, TurbulenceParams};
+pub use turbulence::{AmplitudeRule, IecClass, Spectrum, Turbulence, TurbulenceParams};

@@ -78,6 +78,20 @@ impl IecClass {
     }
 }
 
+/// How a line's amplitude is obtained from the spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AmplitudeRule {
+    /// `Aᵢ = √(2 S(fᵢ) Δf)/V₀`: the spectrum sampled at the line (paper Eq. 14,
+    /// physics.md §3.2). Exact at the lines; in the steep f⁻² tail it
+    /// underestimates the band integral of the continuous spectrum (−25 % for
+    /// the first 0.1 Hz band of the Dryden example, −6 % for the second).
+    #[default]
+    Sampled,
+    /// `Aᵢ = √(2 ∫ S df)/V₀` over the band `fᵢ ± Δf/2` (Simpson, 64 panels),
+    /// so that the variance of every band equals that of the continuous spectrum.
+    BandIntegrated,
+}
+
 /// Parameters of a synthesised turbulent wind (plain data).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TurbulenceParams {
@@ -97,6 +111,8 @@ pub struct TurbulenceParams {
     pub n_harmonics: usize,
     /// Seed of the phase generator.
     pub seed: u64,
+    /// Amplitude rule.
+    pub amplitude_rule: AmplitudeRule,
 }
 
 impl Default for TurbulenceParams {
@@ -113,6 +129,7 @@ impl Default for TurbulenceParams {
             f_max_hz: 10.0,
             n_harmonics: 100,
             seed: 2019,
+            amplitude_rule: AmplitudeRule::Sampled,
         }
     }
 }
@@ -190,6 +207,29 @@ impl TurbulenceParams {
         self.spectrum
             .psd(f, self.sigma(), self.length_scale_m, self.mean_speed_m_s)
     }
+
+    /// `∫ S df` (m/s)² over `[a, b]` (Hz, clipped at 0) by composite Simpson
+    /// with 64 panels.
+    pub fn band_variance(&self, a: f64, b: f64) -> f64 {
+        let a = a.max(0.0);
+        let n = 64;
+        let h = (b - a) / n as f64;
+        let mut s = self.target_psd(a) + self.target_psd(b);
+        for i in 1..n {
+            let w = if i % 2 == 1 { 4.0 } else { 2.0 };
+            s += w * self.target_psd(a + i as f64 * h);
+        }
+        s * h / 3.0
+    }
+
+    /// Variance carried by line `f` (m/s)² under the amplitude rule.
+    pub fn line_variance(&self, f: f64) -> f64 {
+        let df = self.delta_f();
+        match self.amplitude_rule {
+            AmplitudeRule::Sampled => self.target_psd(f) * df,
+            AmplitudeRule::BandIntegrated => self.band_variance(f - 0.5 * df, f + 0.5 * df),
+        }
+    }
 }
 
 /// A synthesised turbulent wind speed (Eq. 14), frozen at construction.
@@ -219,7 +259,7 @@ impl Turbulence {
         for i in 0..n {
             let f = params.f_min_hz + i as f64 * df;
             freqs.push(f);
-            amps.push((2.0 * params.target_psd(f) * df).sqrt() / params.mean_speed_m_s);
+            amps.push((2.0 * params.line_variance(f)).sqrt() / params.mean_speed_m_s);
             phases.push(2.0 * PI * rng.next_f64());
         }
         let omegas = freqs.iter().map(|f| 2.0 * PI * f).collect();

@@ -165,6 +165,7 @@ fn turbulence_example(input: &toml::Table) -> Result<BTreeMap<String, f64>, Stri
         f_max_hz: num(input, "f_max_hz")?,
         n_harmonics: if n >= 0.0 { n as usize } else { 0 },
         seed: 0,
+        amplitude_rule: crate::turbulence::AmplitudeRule::Sampled,
     };
     let t = Turbulence::new(p).map_err(|e| e.to_string())?;
     let a = t.amplitudes();

@@ -42,6 +42,7 @@ pub mod damping;
 pub mod dense;
 pub mod driver;
 pub mod error;
+pub mod example;
 pub mod lowrank;
 pub mod modal;
 pub mod scheme;

@@ -102,6 +102,22 @@ impl RankOneTerm {
         }
     }
 
+    /// `(αᵀ x, αᵀ y)` in one pass over α.
+    #[inline]
+    pub fn dot2(&self, x: &[f64], y: &[f64]) -> (f64, f64) {
+        match &self.indices {
+            Some(ix) => {
+                let (mut a, mut b) = (0.0, 0.0);
+                for (&i, &w) in ix.iter().zip(&self.values) {
+                    a += w * x[i];
+                    b += w * y[i];
+                }
+                (a, b)
+            }
+            None => dot2(&self.values, x, y),
+        }
+    }
+
     /// `y += s α`.
     #[inline]
     pub fn axpy(&self, s: f64, y: &mut [f64]) {
@@ -145,6 +161,30 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
         t += x * y;
     }
     t
+}
+
+#[inline]
+fn dot2(w: &[f64], x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = w.len().min(x.len()).min(y.len());
+    let (w, x, y) = (&w[..n], &x[..n], &y[..n]);
+    let mut a = [0.0f64; 4];
+    let mut b = [0.0f64; 4];
+    let m = n / 4 * 4;
+    let mut i = 0;
+    while i < m {
+        for l in 0..4 {
+            a[l] += w[i + l] * x[i + l];
+            b[l] += w[i + l] * y[i + l];
+        }
+        i += 4;
+    }
+    let mut sa = (a[0] + a[1]) + (a[2] + a[3]);
+    let mut sb = (b[0] + b[1]) + (b[2] + b[3]);
+    for k in m..n {
+        sa += w[k] * x[k];
+        sb += w[k] * y[k];
+    }
+    (sa, sb)
 }
 
 /// The constant part `M`, `C`, `K₀` of a [`LowRankSystem`]: it factors
@@ -546,8 +586,9 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
         }
         for j in 0..m {
             let term = &self.terms[j];
-            self.kappa[j] = self.kv[j] * term.dot(u_pred);
-            self.g[j] = term.dot(x);
+            let (pu, py) = term.dot2(u_pred, x);
+            self.kappa[j] = self.kv[j] * pu;
+            self.g[j] = py;
         }
         // g ← g − W κ; capacitance I + E W with E = c_k diag(k); h = E g
         for j in 0..m {

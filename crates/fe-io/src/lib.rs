@@ -57,7 +57,7 @@ pub use check::{COINCIDENT_TOL, PARALLEL_TOL};
 pub use error::{InpError, Warning};
 pub use fe_core::mesh::{Mesh, SourceLoc};
 pub use reader::{
-    DEFAULT_GENERAL_SHEAR_COEFFICIENT, MAX_GENERATE, MAX_INCLUDE_DEPTH, ReadResult, parse_inp,
+    DEFAULT_GENERAL_SHEAR_COEFFICIENT, MAX_INCLUDE_DEPTH, MAX_SET_WORK, ReadResult, parse_inp,
     parse_inp_bytes, read_inp,
 };
 pub use vtu::{NodalField, vtk_cell_type, vtu_string, write_vtu};

@@ -8,7 +8,7 @@
 //! line); any other non-blank line is a comma-separated data line of the
 //! last keyword.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use fe_core::dof::Dof;
@@ -18,10 +18,6 @@ use crate::error::{InpError, Warning, show};
 
 /// Maximum nesting depth of `*INCLUDE` files (guards against include cycles).
 pub const MAX_INCLUDE_DEPTH: usize = 16;
-
-/// Maximum number of ids one `GENERATE` data line may produce (guards
-/// against a typo such as `1, 1000000000000` exhausting memory).
-pub const MAX_GENERATE: u64 = 10_000_000;
 
 /// Shear coefficient assumed for `*BEAM GENERAL SECTION` when `KY=`/`KZ=`
 /// are not given (5/6, the rectangle value; Cowper 1966). A warning is issued.
@@ -92,10 +88,26 @@ pub(crate) struct Loc {
     pub(crate) line: u32,
 }
 
-/// A set being built: members with the line that listed them.
+/// Maximum total number of set members the `*NSET`/`*ELSET` lines of one
+/// input may list, counting repeats and members copied from referenced sets
+/// (keeps pathological inputs such as a set listing itself on every line
+/// linear in time and memory).
+pub const MAX_SET_WORK: usize = 20_000_000;
+
+/// A set being built: distinct members in listing order, with the line
+/// that first listed each.
 #[derive(Debug, Default)]
 pub(crate) struct SetBuild {
     pub(crate) members: Vec<(u64, Loc)>,
+    seen: HashSet<u64>,
+}
+
+impl SetBuild {
+    fn push(&mut self, id: u64, loc: Loc) {
+        if self.seen.insert(id) {
+            self.members.push((id, loc));
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -142,10 +154,14 @@ enum Ctx {
     None,
     Node {
         nset: Option<String>,
+        /// Members for `nset`, added to it when the keyword ends.
+        members: Vec<(u64, Loc)>,
     },
     Element {
         block: usize,
         pending: Option<PendingElem>,
+        /// Members for the block's ELSET, added when the keyword ends.
+        members: Vec<(u64, Loc)>,
     },
     Set {
         kind: SetKind,
@@ -208,6 +224,7 @@ pub(crate) struct Parser {
     pub(crate) bcs: Vec<PendingBc>,
     in_step: Option<Loc>,
     pub(crate) saw_keyword: bool,
+    set_work: usize,
 }
 
 /// Keyword names skipped with a warning (their data lines too).
@@ -304,7 +321,21 @@ impl Parser {
             bcs: Vec::new(),
             in_step: None,
             saw_keyword: false,
+            set_work: 0,
         }
+    }
+
+    fn charge_set_work(&mut self, n: usize, loc: Loc) -> Result<(), InpError> {
+        self.set_work = self.set_work.saturating_add(n);
+        if self.set_work > MAX_SET_WORK {
+            return Err(InpError::Unsupported {
+                loc: self.sl(loc),
+                message: format!(
+                    "node and element set lines list more than {MAX_SET_WORK} members in total"
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn add_file(&mut self, name: &str) -> u32 {
@@ -443,6 +474,7 @@ impl Parser {
             Ctx::Element {
                 pending: Some(pe),
                 block,
+                ..
             } => {
                 let kind = self.mesh.blocks[block].kind;
                 Err(InpError::Truncated {
@@ -517,6 +549,29 @@ impl Parser {
                     message: "*SHELL SECTION expects a data line with the thickness".into(),
                 }),
             },
+            Ctx::Node {
+                nset: Some(name),
+                members,
+            } => {
+                let set = self.nsets.entry(name).or_default();
+                for (id, l) in members {
+                    set.push(id, l);
+                }
+                Ok(())
+            }
+            Ctx::Element {
+                block,
+                pending: None,
+                members,
+            } => {
+                if let Some(name) = self.mesh.blocks[block].elset.clone() {
+                    let set = self.elsets.entry(name).or_default();
+                    for (id, l) in members {
+                        set.push(id, l);
+                    }
+                }
+                Ok(())
+            }
             _ => Ok(()),
         }
     }
@@ -555,6 +610,7 @@ impl Parser {
                     .get("NSET")
                     .filter(|s| !s.is_empty())
                     .map(|s| s.to_ascii_uppercase()),
+                members: Vec::new(),
             },
             "ELEMENT" => {
                 let ty = k
@@ -582,6 +638,7 @@ impl Parser {
                 Ctx::Element {
                     block: self.mesh.blocks.len() - 1,
                     pending: None,
+                    members: Vec::new(),
                 }
             }
             "NSET" | "ELSET" => {
@@ -870,7 +927,7 @@ impl Parser {
             Ctx::None => {
                 Err(self.syntax(loc, format!("data line '{}' before any keyword", show(t))))
             }
-            Ctx::Node { nset } => {
+            Ctx::Node { nset, members } => {
                 let (f, _) = fields(t);
                 if f.len() > 4 {
                     return Err(self.syntax(
@@ -897,16 +954,16 @@ impl Parser {
                         });
                     }
                 }
-                if let Some(s) = nset {
-                    self.nsets
-                        .entry(s.clone())
-                        .or_default()
-                        .members
-                        .push((id, loc));
+                if nset.is_some() {
+                    members.push((id, loc));
                 }
                 Ok(())
             }
-            Ctx::Element { block, pending } => {
+            Ctx::Element {
+                block,
+                pending,
+                members,
+            } => {
                 let (f, _) = fields(t);
                 let block = *block;
                 let kind = self.mesh.blocks[block].kind;
@@ -923,7 +980,10 @@ impl Parser {
                         (pe, &f[1..])
                     }
                 };
-                self.element_fields(block, pending, pe, rest, loc, n, kind)
+                if let Some(m) = self.element_fields(block, pending, pe, rest, loc, n, kind)? {
+                    members.push(m);
+                }
+                Ok(())
             }
             Ctx::Set {
                 kind,
@@ -957,14 +1017,7 @@ impl Parser {
                         ));
                     }
                     let count = (b - a) / step + 1;
-                    if count > MAX_GENERATE {
-                        return Err(InpError::Unsupported {
-                            loc: self.sl(loc),
-                            message: format!(
-                                "GENERATE range of {count} ids exceeds the limit of {MAX_GENERATE}"
-                            ),
-                        });
-                    }
+                    self.charge_set_work(usize::try_from(count).unwrap_or(usize::MAX), loc)?;
                     let mut v = a;
                     for _ in 0..count {
                         add.push((v, loc));
@@ -982,7 +1035,9 @@ impl Parser {
                             };
                             match src {
                                 Some(set) => {
-                                    add.extend(set.members.iter().map(|&(id, _)| (id, loc)))
+                                    let n = set.members.len();
+                                    add.extend(set.members.iter().map(|&(id, _)| (id, loc)));
+                                    self.charge_set_work(n, loc)?;
                                 }
                                 None => {
                                     return Err(InpError::MissingReference {
@@ -1001,7 +1056,9 @@ impl Parser {
                     SetKind::Node => self.nsets.entry(name.clone()).or_default(),
                     SetKind::Element => self.elsets.entry(name.clone()).or_default(),
                 };
-                set.members.extend(add);
+                for (id, l) in add {
+                    set.push(id, l);
+                }
                 Ok(())
             }
             Ctx::Material => Err(self.syntax(
@@ -1198,7 +1255,7 @@ impl Parser {
         loc: Loc,
         n: usize,
         kind: ElementType,
-    ) -> Result<(), InpError> {
+    ) -> Result<Option<(u64, Loc)>, InpError> {
         for s in f {
             if s.is_empty() {
                 return Err(self.syntax(loc, format!("empty node field in element {}", pe.id)));
@@ -1220,7 +1277,7 @@ impl Parser {
         }
         if pe.nodes.len() < n {
             *pending = Some(pe);
-            return Ok(());
+            return Ok(None);
         }
         if let Some(&first) = self.elem_loc.get(&pe.id) {
             return Err(InpError::Duplicate {
@@ -1235,14 +1292,7 @@ impl Parser {
         b.ids.push(pe.id);
         b.connectivity.push(pe.nodes);
         b.lines.push(sl);
-        if let Some(e) = b.elset.clone() {
-            self.elsets
-                .entry(e)
-                .or_default()
-                .members
-                .push((pe.id, pe.loc));
-        }
-        Ok(())
+        Ok(Some((pe.id, pe.loc)))
     }
 
     fn boundary_line(&mut self, t: &str, loc: Loc) -> Result<(), InpError> {

@@ -153,13 +153,13 @@ fn check_name(kind: &str, name: &str) -> Result<(), InpError> {
     }
 }
 
-fn real(v: f64, what: &str) -> Result<String, InpError> {
+fn real(v: f64, what: impl FnOnce() -> String) -> Result<String, InpError> {
     if v.is_finite() {
         Ok(format!("{v:e}"))
     } else {
         Err(InpError::Write {
             loc: SourceLoc::default(),
-            message: format!("{what} is not finite ({v})"),
+            message: format!("{} is not finite ({v})", what()),
         })
     }
 }
@@ -204,9 +204,9 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
             out,
             "{}, {}, {}, {}",
             n.id,
-            real(n.xyz[0], &format!("node {} x", n.id))?,
-            real(n.xyz[1], &format!("node {} y", n.id))?,
-            real(n.xyz[2], &format!("node {} z", n.id))?
+            real(n.xyz[0], || format!("node {} x", n.id))?,
+            real(n.xyz[1], || format!("node {} y", n.id))?,
+            real(n.xyz[2], || format!("node {} z", n.id))?
         );
     }
     // Element-set members contributed by blocks, to write the rest only.
@@ -278,10 +278,10 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
         let _ = writeln!(
             out,
             "*ELASTIC\n{}, {}",
-            real(m.young, "Young's modulus")?,
-            real(m.poisson, "Poisson's ratio")?
+            real(m.young, || "Young's modulus".into())?,
+            real(m.poisson, || "Poisson's ratio".into())?
         );
-        let _ = writeln!(out, "*DENSITY\n{}", real(m.density, "density")?);
+        let _ = writeln!(out, "*DENSITY\n{}", real(m.density, || "density".into())?);
     }
     for s in &mesh.sections {
         check_name("element set", s.elset())?;
@@ -299,7 +299,7 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
                         let _ = writeln!(
                             out,
                             "*BEAM SECTION, ELSET={elset}, MATERIAL={material}, SECTION=CIRC\n{}",
-                            real(*radius, "radius")?
+                            real(*radius, || "radius".into())?
                         );
                     }
                     BeamShape::Pipe {
@@ -309,16 +309,16 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
                         let _ = writeln!(
                             out,
                             "*BEAM SECTION, ELSET={elset}, MATERIAL={material}, SECTION=PIPE\n{}, {}",
-                            real(*outer_radius, "outer radius")?,
-                            real(*thickness, "wall thickness")?
+                            real(*outer_radius, || "outer radius".into())?,
+                            real(*thickness, || "wall thickness".into())?
                         );
                     }
                     BeamShape::Rectangle { width_y, height_z } => {
                         let _ = writeln!(
                             out,
                             "*BEAM SECTION, ELSET={elset}, MATERIAL={material}, SECTION=RECT\n{}, {}",
-                            real(*width_y, "width")?,
-                            real(*height_z, "height")?
+                            real(*width_y, || "width".into())?,
+                            real(*height_z, || "height".into())?
                         );
                     }
                     BeamShape::General {
@@ -332,12 +332,12 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
                         let _ = writeln!(
                             out,
                             "*BEAM GENERAL SECTION, ELSET={elset}, MATERIAL={material}, SECTION=GENERAL,\nKY={}, KZ={}\n{}, {}, 0, {}, {}",
-                            real(*ky, "ky")?,
-                            real(*kz, "kz")?,
-                            real(*area, "area")?,
-                            real(*iy, "Iy")?,
-                            real(*iz, "Iz")?,
-                            real(*j, "J")?
+                            real(*ky, || "ky".into())?,
+                            real(*kz, || "kz".into())?,
+                            real(*area, || "area".into())?,
+                            real(*iy, || "Iy".into())?,
+                            real(*iz, || "Iz".into())?,
+                            real(*j, || "J".into())?
                         );
                     }
                 }
@@ -345,9 +345,9 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
                     let _ = writeln!(
                         out,
                         "{}, {}, {}",
-                        real(n1[0], "orientation")?,
-                        real(n1[1], "orientation")?,
-                        real(n1[2], "orientation")?
+                        real(n1[0], || "orientation".into())?,
+                        real(n1[1], || "orientation".into())?,
+                        real(n1[2], || "orientation".into())?
                     );
                 }
             }
@@ -360,7 +360,7 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
                 let _ = writeln!(
                     out,
                     "*SHELL SECTION, ELSET={elset}, MATERIAL={material}\n{}",
-                    real(*thickness, "thickness")?
+                    real(*thickness, || "thickness".into())?
                 );
             }
         }

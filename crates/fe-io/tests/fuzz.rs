@@ -146,3 +146,32 @@ proptest! {
         check(&v);
     }
 }
+
+/// Exhaustive single edits of the mixed sample: every truncation point,
+/// every one-byte deletion and every one-byte duplication. Some edits keep
+/// the file valid (e.g. deleting a blank), most do not: both outcomes must
+/// occur, and none may panic.
+#[test]
+fn every_truncation_deletion_and_duplication() {
+    let src = SAMPLES[2].as_bytes();
+    let (mut oks, mut errs) = (0, 0);
+    for i in 0..=src.len() {
+        let variants = [
+            src[..i].to_vec(),
+            [&src[..i], &src[(i + 1).min(src.len())..]].concat(),
+            [&src[..i], &src[i.saturating_sub(1)..]].concat(),
+        ];
+        for v in variants {
+            match fe_io::parse_inp_bytes(&v, "fuzz.inp") {
+                Ok(_) => oks += 1,
+                Err(e) => {
+                    errs += 1;
+                    let m = e.to_string();
+                    assert!(m.starts_with("fuzz.inp:") && !m.contains('\n'), "{m:?}");
+                }
+            }
+            check(&v);
+        }
+    }
+    assert!(oks > 100 && errs > 100, "ok {oks}, err {errs}");
+}

@@ -620,7 +620,7 @@ fn structure_errors() {
     err_at(
         &format!("{BASE}*NSET, NSET=G, GENERATE\n1, 99999999999\n"),
         17,
-        "exceeds the limit",
+        "more than 20000000 members",
     );
     err_at(&format!("{BASE}*\n"), 16, "without a keyword name");
     err_at(
@@ -638,4 +638,60 @@ fn binary_garbage() {
     let m = e.to_string();
     assert!(m.starts_with("t.inp:3: not a text file"), "{m}");
     assert!(matches!(e, InpError::NotText { .. }));
+}
+
+#[test]
+fn self_referencing_sets_stay_small() {
+    // Each line would double the set if repeats were kept.
+    let mut text = format!("{BASE}*NSET, NSET=A\n1, 2\n");
+    for _ in 0..200 {
+        text.push_str("A, A, A\n");
+    }
+    let r = ok(&text);
+    assert_eq!(r.mesh.node_sets["A"], vec![1, 2]);
+    // The total work cap turns a huge input into a located error.
+    let text =
+        format!("{BASE}*NSET, NSET=A, GENERATE\n1, 5\n*NSET, NSET=B, GENERATE\n1, 99999999999\n");
+    err_at(&text, 19, "more than");
+}
+
+#[test]
+fn beam_section_on_a_shell_element() {
+    let text = base_with(
+        "*ELEMENT, TYPE=B31, ELSET=E\n1, 1, 2\n2, 2, 3",
+        "*ELEMENT, TYPE=S8R, ELSET=E\n1, 1, 2, 3, 4, 5, 6, 7, 8",
+    )
+    .replace(
+        "3, 2, 0, 0",
+        "3,1,1,0\n4,0,1,0\n5,.5,0,0\n6,1,.5,0\n7,.5,1,0\n8,0,.5,0",
+    );
+    err_at(&text, 11, "is a S8R shell but its section");
+}
+
+#[test]
+fn include_with_element_data_and_errors_in_included_file() {
+    let dir = std::env::temp_dir().join(format!("fe-io-include2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The included file holds the continuation of an element line.
+    std::fs::write(dir.join("conn.inp"), "** part of element 2\n3\n").unwrap();
+    std::fs::write(
+        dir.join("main.inp"),
+        base_with("2, 2, 3", "2, 2,\n*INCLUDE, INPUT=conn.inp"),
+    )
+    .unwrap();
+    let r = read_inp(dir.join("main.inp")).unwrap();
+    assert_eq!(r.mesh.blocks[0].connectivity[1], vec![2, 3]);
+    // An error inside the included file names it and its line.
+    std::fs::write(dir.join("bad.inp"), "\n4, x, 0, 0\n").unwrap();
+    std::fs::write(
+        dir.join("main2.inp"),
+        base_with("3, 2, 0, 0", "3, 2, 0, 0\n*INCLUDE, INPUT=bad.inp"),
+    )
+    .unwrap();
+    let e = read_inp(dir.join("main2.inp")).unwrap_err().to_string();
+    assert!(
+        e.contains("bad.inp:2: cannot read node 4 x coordinate"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,0 +1,19 @@
+//! # drivetrain
+//!
+//! The composition root of flexdrive: the only crate that names several leaf
+//! crates. It turns input files into finite-element models
+//! ([`fe_model`]), and (in later issues) builds the 1.5 MW floating-turbine
+//! drive train of Li et al. (2019) and runs its analyses. The `drivetrain`
+//! binary is its command-line front end.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod error;
+pub mod fe_model;
+pub mod validation;
+pub mod validation_cms;
+
+pub use error::DrivetrainError;
+pub use fe_model::FeModel;

@@ -9,8 +9,6 @@ use std::time::Duration;
 fn bench(c: &mut Criterion) {
     let g = paper_gearbox();
     let mut m = g.meshes(&PaperLayout::default()).expect("sample meshes");
-    let layouts: Vec<_> = (0..8).map(|_| ()).collect();
-    let _ = layouts;
     let mut group = c.benchmark_group("8 meshes per step");
     group
         .sample_size(10)

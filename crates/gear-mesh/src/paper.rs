@@ -456,3 +456,51 @@ pub fn stiffness_curves(
 pub fn planet_angle(n: usize, count: usize) -> f64 {
     TAU * n as f64 / count.max(1) as f64
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stiffness::MeshStiffness;
+    use fe_core::Element;
+
+    #[test]
+    fn eight_meshes_with_consistent_positions() {
+        let g = paper_gearbox();
+        let mut m = g.meshes(&PaperLayout::default()).unwrap();
+        assert_eq!(m.elements.len(), 8);
+        assert!(m.elements.iter().all(|e| e.is_time_varying()));
+        // ring fixed: z_s (θ_s − θ_c) = z_r θ_c, so sun- and ring-mesh positions
+        // advance together whatever the (variable) speed history
+        let w = 1.0 + 123.0 / 27.0;
+        m.set_positions(0.0, 0.0, 0.0, 0.0);
+        let d0: Vec<f64> = (0..3)
+            .map(|p| m.elements[p].position() - m.elements[3 + p].position())
+            .collect();
+        for thc in [0.013, 0.31, 2.7, -1.1] {
+            m.set_positions(thc, thc * w, 0.0, -thc * w * 104.0 / 23.0);
+            for p in 0..3 {
+                let d = m.elements[p].position() - m.elements[3 + p].position();
+                assert!((d - d0[p]).abs() < 1e-9, "planet {p}: {d} vs {}", d0[p]);
+            }
+            // gear 1–2 and 3–4 advance at z₁ θ_s and z₃ |θ₃| per 2π
+            let t12 = m.elements[6].position() - m.phase_12.offset_cycles;
+            assert!((t12 - 104.0 * thc * w / TAU).abs() < 1e-9);
+            let t34 = m.elements[7].position() - m.phase_34.offset_cycles;
+            assert!((t34 - 98.0 * thc * w * 104.0 / 23.0 / TAU).abs() < 1e-9);
+        }
+        // the ring pitch nodes sit at the pitch points on the far side of the planets
+        let rr = m.elements[3].vector().pitch_point_m;
+        let r_ring = (rr[0] * rr[0] + rr[1] * rr[1]).sqrt();
+        let pr = &g.pairs().unwrap()[1];
+        assert!((r_ring - pr.geometry().operating_pitch_radius_m[1]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn constant_mean_model_has_the_same_mean() {
+        for p in paper_gearbox().pairs().unwrap() {
+            let m = StiffnessModel::from(p.stiffness).to_mean();
+            assert_eq!(m.mean(), p.stiffness.mean());
+            assert_eq!(m.k(0.37), p.stiffness.mean());
+        }
+    }
+}

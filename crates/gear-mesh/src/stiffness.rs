@@ -66,6 +66,12 @@ pub struct ContactLineLength {
     ramp: f64,
     total: f64,
     terms: usize,
+    // helical: L is piecewise linear with kinks at frac{0, ramp, total − ramp,
+    // total}; knots[0..=n_knots] (last = knots[0] + 1) and values/slopes on them
+    n_knots: usize,
+    knots: [f64; 5],
+    values: [f64; 5],
+    slopes: [f64; 5],
 }
 
 impl ContactLineLength {
@@ -97,7 +103,7 @@ impl ContactLineLength {
             face_width_m / cb
         };
         let total = contact_ratio + overlap_ratio;
-        Ok(ContactLineLength {
+        let mut l = ContactLineLength {
             contact_ratio,
             overlap_ratio,
             face_width_m,
@@ -106,7 +112,34 @@ impl ContactLineLength {
             ramp: if overlap_ratio > 1e-12 { ramp } else { 0.0 },
             total,
             terms: total.ceil() as usize + 1,
-        })
+            n_knots: 0,
+            knots: [0.0; 5],
+            values: [0.0; 5],
+            slopes: [0.0; 5],
+        };
+        if l.ramp > 0.0 {
+            let mut k: Vec<f64> = [0.0, l.ramp, total - l.ramp, total]
+                .iter()
+                .map(|&p| cycle_fraction(p))
+                .collect();
+            k.sort_by(f64::total_cmp);
+            k.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+            if k.len() > 1 && (k[k.len() - 1] - (k[0] + 1.0)).abs() < 1e-12 {
+                k.pop();
+            }
+            let n = k.len();
+            l.n_knots = n;
+            for (i, &x) in k.iter().enumerate() {
+                l.knots[i] = x;
+                l.values[i] = l.total_by_sum(x);
+            }
+            l.knots[n] = k[0] + 1.0;
+            l.values[n] = l.values[0];
+            for i in 0..n {
+                l.slopes[i] = (l.values[i + 1] - l.values[i]) / (l.knots[i + 1] - l.knots[i]);
+            }
+        }
+        Ok(l)
     }
 
     /// From a pair's geometry.
@@ -134,8 +167,28 @@ impl ContactLineLength {
     }
 
     /// Total contact-line length `L(τ)` (m) at mesh position `τ` (cycles).
+    /// Helical gears: exact piecewise-linear interpolation between the (at
+    /// most four) kinks per cycle, precomputed from [`Self::total_by_sum`];
+    /// spur gears: the sum itself.
     #[inline]
     pub fn total(&self, position: f64) -> f64 {
+        let n = self.n_knots;
+        if n == 0 {
+            return self.total_by_sum(position);
+        }
+        let mut t = cycle_fraction(position);
+        if t < self.knots[0] {
+            t += 1.0;
+        }
+        let mut i = 0;
+        while i + 1 < n && t >= self.knots[i + 1] {
+            i += 1;
+        }
+        self.values[i] + self.slopes[i] * (t - self.knots[i])
+    }
+
+    /// `L(τ) = Σ_k ℓ(τ + k)` (m) summed term by term (reference evaluation).
+    pub fn total_by_sum(&self, position: f64) -> f64 {
         let t = cycle_fraction(position);
         let mut sum = 0.0;
         for k in 0..self.terms {
@@ -484,6 +537,28 @@ mod tests {
         assert!(lo <= slo + 1e-12 && hi >= shi - 1e-12);
         // kinks are within 1e-4 cycles of a sample: bounds are tight to the slope × 1e-4
         assert!((slo - lo) < 1e-3 * lo && (hi - shi) < 1e-3 * hi);
+    }
+
+    #[test]
+    fn interpolated_equals_summed() {
+        for (ea, eb) in [
+            (1.548, 2.722),
+            (1.737, 2.722),
+            (1.3, 0.4),
+            (1.6, 1.0),
+            (1.5, 2.5),
+            (2.0, 2.0),
+        ] {
+            let l = ContactLineLength::new(ea, eb, 0.3, 0.33).unwrap();
+            for i in 0..=2000 {
+                let t = -3.0 + 6.0 * i as f64 / 2000.0;
+                let (a, b) = (l.total(t), l.total_by_sum(t));
+                assert!(
+                    (a - b).abs() < 1e-12 * l.mean(),
+                    "{ea} {eb} τ = {t}: {a} vs {b}"
+                );
+            }
+        }
     }
 
     #[test]

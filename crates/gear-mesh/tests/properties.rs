@@ -355,13 +355,14 @@ fn stage_case() -> impl Strategy<Value = StageCase> {
 /// Sun–planet and planet–ring meshes of every planet (ring pitch nodes),
 /// with the consistent flank choice κ_rp = −κ_sp. Returns
 /// (sun–planet elements, planet–ring elements, planet centres, z_r).
-fn stage(c: &StageCase) -> (Vec<MeshElement>, Vec<MeshElement>, Vec<V3>, u32) {
+/// Sun–planet elements, planet–ring elements, planet centres, ring teeth.
+type Stage = (Vec<MeshElement>, Vec<MeshElement>, Vec<V3>, u32);
+
+fn stage(c: &StageCase) -> Stage {
     try_stage(c).expect("filtered in the strategy")
 }
 
-fn try_stage(
-    c: &StageCase,
-) -> gear_mesh::Result<(Vec<MeshElement>, Vec<MeshElement>, Vec<V3>, u32)> {
+fn try_stage(c: &StageCase) -> gear_mesh::Result<Stage> {
     let b = c.helix_deg.to_radians();
     let zr = c.zs + 2 * c.zp;
     let ph = if c.sun_hand == Hand::Right {

@@ -175,3 +175,13 @@ fn mesh_frequencies_against_paper_tables() {
         assert!((hi[i] - num(&r[1])).abs() < 0.01, "{key} hi {}", hi[i]);
     }
 }
+
+#[test]
+fn cases_pass_through_fe_core_checker() {
+    // the same evaluation `cargo xtask validate` performs
+    use fe_core::test_support::cases;
+    let dir = cases::cases_dir(env!("CARGO_MANIFEST_DIR"));
+    let failures =
+        cases::check_all(&dir, "gear-mesh", gear_mesh::validation::run).expect("cases found");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

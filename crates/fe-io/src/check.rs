@@ -135,7 +135,6 @@ pub(crate) fn finish(mut p: Parser, last: Loc) -> Result<ReadResult, InpError> {
             assigned.insert(e, k);
         }
     }
-    let bbox = bbox_diagonal(&p);
     for b in &p.mesh.blocks {
         for ((&id, conn), line) in b.ids.iter().zip(&b.connectivity).zip(&b.lines) {
             let Some(&k) = assigned.get(&id) else {
@@ -161,7 +160,7 @@ pub(crate) fn finish(mut p: Parser, last: Loc) -> Result<ReadResult, InpError> {
                         });
                     }
                     if let Some(n1) = orientation {
-                        check_orientation(&p, id, conn, *n1, line, bbox)?;
+                        check_orientation(&p, id, conn, *n1, line)?;
                     }
                 }
                 Section::Shell { .. } => {
@@ -319,7 +318,6 @@ fn check_orientation(
     conn: &[u64],
     n1: [f64; 3],
     line: &fe_core::mesh::SourceLoc,
-    _bbox: f64,
 ) -> Result<(), InpError> {
     // Beam axis from the first to the last node (Abaqus B31: 1-2, B32: 1-3).
     let (Some(a), Some(b)) = (

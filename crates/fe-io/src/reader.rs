@@ -243,6 +243,32 @@ const SKIPPED: &[&str] = &[
     "PREPRINT",
 ];
 
+/// Keywords that change the model (coordinates, DOF directions, constraints,
+/// generated nodes): rejected, because skipping them would silently give a
+/// different model.
+const MODEL_CHANGING: &[&str] = &[
+    "PART",
+    "END PART",
+    "ASSEMBLY",
+    "END ASSEMBLY",
+    "INSTANCE",
+    "END INSTANCE",
+    "PARAMETER",
+    "TRANSFORM",
+    "SYSTEM",
+    "NGEN",
+    "NFILL",
+    "NCOPY",
+    "ELGEN",
+    "EQUATION",
+    "MPC",
+    "RIGID BODY",
+    "COUPLING",
+    "KINEMATIC COUPLING",
+    "DISTRIBUTING COUPLING",
+    "TIE",
+];
+
 /// Parsed keyword line.
 struct Keyword {
     name: String,
@@ -427,6 +453,10 @@ impl Parser {
         if let Some((acc, kloc)) = kw {
             self.keyword(&acc, kloc, dir, depth)?;
         }
+        // A final newline does not start another line.
+        if text.ends_with('\n') && last.line > 1 {
+            last.line -= 1;
+        }
         Ok(last)
     }
 
@@ -605,6 +635,15 @@ impl Parser {
             self.current_material = None;
         }
         self.ctx = match name {
+            "NODE"
+                if k.get("SYSTEM")
+                    .is_some_and(|s| !s.eq_ignore_ascii_case("R")) =>
+            {
+                return Err(InpError::Unsupported {
+                    loc: self.sl(loc),
+                    message: "*NODE, SYSTEM= other than R (rectangular) not supported".into(),
+                });
+            }
             "NODE" => Ctx::Node {
                 nset: k
                     .get("NSET")
@@ -819,6 +858,14 @@ impl Parser {
                 } else {
                     Ctx::Frequency { loc, done: false }
                 }
+            }
+            _ if MODEL_CHANGING.contains(&name) => {
+                return Err(InpError::Unsupported {
+                    loc: self.sl(loc),
+                    message: format!(
+                        "*{name} is not supported: it changes the model, which would be wrong without it"
+                    ),
+                });
             }
             _ if SKIPPED.contains(&name) => {
                 self.warn(loc, format!("*{name} skipped with its data lines"));
@@ -1233,6 +1280,12 @@ impl Parser {
                     text: show(f.first().copied().unwrap_or("")),
                     expected: "a positive integer",
                 })?;
+                if f.iter().skip(1).any(|s| !s.is_empty()) {
+                    self.warn(
+                        loc,
+                        "*FREQUENCY range and further fields ignored (only the number of modes is kept)",
+                    );
+                }
                 self.mesh.steps.push(Step::Frequency { modes });
                 *done = true;
                 Ok(())

@@ -363,9 +363,10 @@ fn missing_file_is_an_error_naming_it() {
 #[test]
 fn empty_and_comment_only_files() {
     err_at("", 1, "no keyword lines");
-    err_at("** only a comment\n\n", 3, "no keyword lines");
-    err_at("*HEADING\nx\n", 3, "no *NODE data");
-    err_at("*NODE\n1, 0, 0, 0\n", 3, "no *ELEMENT data");
+    err_at("** only a comment\n\n", 2, "no keyword lines");
+    err_at("*HEADING\nx\n", 2, "no *NODE data");
+    err_at("*NODE\n1, 0, 0, 0\n", 2, "no *ELEMENT data");
+    err_at("*NODE\n1, 0, 0, 0", 2, "no *ELEMENT data");
 }
 
 #[test]
@@ -694,4 +695,33 @@ fn include_with_element_data_and_errors_in_included_file() {
         "{e}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_changing_keywords_are_errors() {
+    for kw in [
+        "*PART, NAME=P",
+        "*INSTANCE, NAME=I, PART=P",
+        "*EQUATION",
+        "*TRANSFORM, NSET=A",
+        "*RIGID BODY, NSET=A",
+        "*PARAMETER",
+    ] {
+        err_at(&format!("{BASE}{kw}\n"), 16, "changes the model");
+    }
+    err_at(&base_with("*NODE", "*NODE, SYSTEM=C"), 1, "SYSTEM=");
+    assert!(parse_inp(&base_with("*NODE", "*NODE, SYSTEM=R"), FILE).is_ok());
+}
+
+#[test]
+fn frequency_range_is_warned_about() {
+    let r = ok(&format!(
+        "{BASE}*STEP\n*FREQUENCY\n4, 0.0, 100.0\n*END STEP\n"
+    ));
+    assert_eq!(r.mesh.requested_modes(), Some(4));
+    assert!(
+        r.warnings[0]
+            .to_string()
+            .starts_with("t.inp:18: warning: *FREQUENCY range")
+    );
 }

@@ -107,8 +107,8 @@ fn mixed_sample() {
     assert_eq!(dofs_of(1), Some(Dof::ALL.to_vec()));
     assert_eq!(dofs_of(7), Some(vec![Dof::Rx, Dof::Ry, Dof::Rz]));
     assert_eq!(dofs_of(10), Some(vec![Dof::Ux]));
-    // HEADING, EXPANSION, EL PRINT.
-    assert_eq!(r.warnings.len(), 3, "{:?}", r.warnings);
+    // HEADING, EXPANSION, EL PRINT, FREQUENCY range.
+    assert_eq!(r.warnings.len(), 4, "{:?}", r.warnings);
 }
 
 #[test]

@@ -267,7 +267,15 @@ fn refgen(args: &[String]) -> Result<bool> {
         .unwrap_or("unknown")
         .to_string();
     let mut ok = true;
-    for dir in case_dirs(filter.as_deref())? {
+    let root = workspace_root().join("validation/cases");
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
+        .with_context(|| format!("reading {}", root.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("ccx").is_dir())
+        .filter(|p| filter.as_deref().is_none_or(|f| p.to_string_lossy().contains(f)))
+        .collect();
+    dirs.sort();
+    for dir in dirs {
         let ccx_dir = dir.join("ccx");
         let Ok(entries) = std::fs::read_dir(&ccx_dir) else {
             continue;

@@ -3,6 +3,11 @@
 //! * `drivetrain/fe-modal`: reads `case_dir/<input>` (an `.inp` file named
 //!   in `case_dir/input.toml` as `input = "…"`, with `modes = N`), and
 //!   returns `f1_hz … fN_hz` of the FE model.
+//! * `drivetrain/shaft-modes`: the same for a shaft along global x, with
+//!   each mode classified by where its kinetic energy lies (ux: axial, θx:
+//!   torsion, the rest: bending); returns `axial{k}_hz`, `torsion{k}_hz`
+//!   and `bending{k}_hz` (a bending pair counts as two), so references from
+//!   another solver are paired by kind even when close modes swap order.
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -12,6 +17,7 @@ use crate::fe_model::FeModel;
 pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
     match runner {
         "drivetrain/fe-modal" => Some(fe_modal(dir)),
+        "drivetrain/shaft-modes" => Some(shaft_modes(dir)),
         r if r.starts_with("drivetrain/cms-") => crate::validation_cms::run(r, dir),
         _ => None,
     }
@@ -34,4 +40,41 @@ fn fe_modal(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         .enumerate()
         .map(|(i, f)| (format!("f{}_hz", i + 1), *f))
         .collect())
+}
+
+fn shaft_modes(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
+    #[derive(serde::Deserialize)]
+    struct Input {
+        input: String,
+        modes: usize,
+    }
+    let p = dir.join("input.toml");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let inp: Input = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    let model = FeModel::from_inp(&dir.join(&inp.input)).map_err(|e| e.to_string())?;
+    let (k, m) = model.assemble().map_err(|e| e.to_string())?;
+    let res = fe_core::modal::solve_modes(&k, &m, &fe_core::modal::ModalOptions::with_modes(inp.modes))
+        .map_err(|e| e.to_string())?;
+    let mut out = BTreeMap::new();
+    let mut counts = BTreeMap::new();
+    let mut mphi = vec![0.0; m.nrows()];
+    for (phi, f) in res.modes.iter().zip(res.frequencies_hz()) {
+        m.matvec(phi, &mut mphi);
+        // kinetic-energy share per DOF kind: φ_i (Mφ)_i summed by DOF index
+        let mut share = [0.0f64; 6];
+        for (i, (a, b)) in phi.iter().zip(&mphi).enumerate() {
+            share[model.dofs.global_of_free(i) % 6] += a * b;
+        }
+        let kind = if share[0] > 0.5 {
+            "axial"
+        } else if share[3] > 0.5 {
+            "torsion"
+        } else {
+            "bending"
+        };
+        let c = counts.entry(kind).or_insert(0usize);
+        *c += 1;
+        out.insert(format!("{kind}{c}_hz"), f);
+    }
+    Ok(out)
 }

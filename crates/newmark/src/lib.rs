@@ -23,6 +23,27 @@
 //!   divergence errors naming DOF and time, and a step-size warning.
 //! * Damping helpers: [`Rayleigh`] from two frequencies, modal damping.
 //!
+//! ## Example
+//! ```
+//! use faer::Mat;
+//! use newmark::{DenseSystem, InitialState, NewmarkIntegrator, RunOptions, Scheme, simulate};
+//! // m ẍ + k x = sin(3t), m = 1 kg, k = 100 N/m, from rest
+//! let mut sys = DenseSystem::new(
+//!     Mat::from_fn(1, 1, |_, _| 1.0),
+//!     Mat::zeros(1, 1),
+//!     Mat::from_fn(1, 1, |_, _| 100.0),
+//!     Box::new(|t, f| f[0] = (3.0 * t).sin()),
+//! )?;
+//! let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration)?;
+//! let opts = RunOptions { dt: 1e-3, n_steps: 1000, decimation: 10, ..Default::default() };
+//! let r = simulate(&mut sys, &mut integ, &InitialState::at_rest(1), &opts, &mut [])?;
+//! assert_eq!(r.times.len(), 101);
+//! // x(1 s) against the undamped closed form (sin 3t − 0.3 sin 10t)/91
+//! let exact = ((3.0f64).sin() - 0.3 * (10.0f64).sin()) / 91.0;
+//! assert!((r.final_state.u[0] - exact).abs() < 1e-5);
+//! # Ok::<(), newmark::NewmarkError>(())
+//! ```
+//!
 //! ## Non-goals
 //! Variable step size, nonlinear (Newton) iterations, explicit schemes,
 //! first-order systems.

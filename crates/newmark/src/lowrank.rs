@@ -21,7 +21,7 @@
 //! and O(m³) for the capacitance system.
 
 use faer::linalg::solvers::{DenseSolveCore, Solve};
-use faer::{Mat, MatMut, Side};
+use faer::{Mat, MatMut, MatRef, Side};
 use fe_core::integrator::{ImplicitCoefficients, SecondOrderSystem};
 use fe_core::{CoreError, CscMatrix, Result as CoreResult};
 
@@ -471,6 +471,10 @@ pub struct LowRankSystem<B: ConstantPart> {
     g: Vec<f64>,
     cap: Vec<f64>,
     f: Vec<f64>,
+    /// All directions dense (modal form): `U` column-major n×m, so the
+    /// products `Uᵀx` and `Z s` go through faer's SIMD kernels.
+    u_dense: Option<Vec<f64>>,
+    pu: Vec<f64>,
     solves: usize,
 }
 
@@ -499,6 +503,16 @@ impl<B: ConstantPart> LowRankSystem<B> {
             }
         }
         let m = terms.len();
+        let u_dense = if m > 0 && terms.iter().all(|t| t.indices.is_none()) {
+            Some(
+                terms
+                    .iter()
+                    .flat_map(|t| t.values.iter().copied())
+                    .collect(),
+            )
+        } else {
+            None
+        };
         Ok(LowRankSystem {
             base,
             terms,
@@ -512,6 +526,8 @@ impl<B: ConstantPart> LowRankSystem<B> {
             g: vec![0.0; m],
             cap: vec![0.0; m * m],
             f: vec![0.0; n],
+            u_dense,
+            pu: vec![0.0; m],
             solves: 0,
         })
     }
@@ -584,11 +600,19 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
             self.solves += 1;
             return Ok(());
         }
-        for j in 0..m {
-            let term = &self.terms[j];
-            let (pu, py) = term.dot2(u_pred, x);
-            self.kappa[j] = self.kv[j] * pu;
-            self.g[j] = py;
+        if let Some(ud) = self.u_dense.as_ref() {
+            let u_mat = MatRef::from_column_major_slice(ud, n, m);
+            gemv(u_mat.transpose(), u_pred, &mut self.pu, 1.0, false);
+            gemv(u_mat.transpose(), x, &mut self.g, 1.0, false);
+            for j in 0..m {
+                self.kappa[j] = self.kv[j] * self.pu[j];
+            }
+        } else {
+            for j in 0..m {
+                let (pu, py) = self.terms[j].dot2(u_pred, x);
+                self.kappa[j] = self.kv[j] * pu;
+                self.g[j] = py;
+            }
         }
         // g ← g − W κ; capacitance I + E W with E = c_k diag(k); h = E g
         for j in 0..m {
@@ -616,6 +640,15 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
             )?;
         }
         // x ← y₀ − Z (κ + h)
+        if self.u_dense.is_some() {
+            for j in 0..m {
+                self.pu[j] = self.kappa[j] + self.g[j];
+            }
+            let z = MatRef::from_column_major_slice(&self.z, n, m);
+            gemv(z, &self.pu, x, -1.0, true);
+            self.solves += 1;
+            return Ok(());
+        }
         for j in 0..m {
             let s = self.kappa[j] + self.g[j];
             if s != 0.0 {

@@ -64,14 +64,22 @@ pub(crate) fn small_solve(
         }
         let d = a[k * m + k];
         for i in k + 1..m {
-            let l = a[k * m + i] / d;
-            a[k * m + i] = l;
-            if l != 0.0 {
-                for j in k + 1..m {
-                    a[j * m + i] -= l * a[j * m + k];
+            a[k * m + i] /= d;
+        }
+        let (left, right) = a.split_at_mut((k + 1) * m);
+        let lcol = &left[k * m..(k + 1) * m];
+        for j in k + 1..m {
+            let col = &mut right[(j - k - 1) * m..(j - k) * m];
+            let akj = col[k];
+            if akj != 0.0 {
+                for i in k + 1..m {
+                    col[i] -= lcol[i] * akj;
                 }
-                b[i] -= l * b[k];
             }
+        }
+        let bk = b[k];
+        for i in k + 1..m {
+            b[i] -= lcol[i] * bk;
         }
     }
     for k in (0..m).rev() {

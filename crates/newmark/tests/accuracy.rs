@@ -341,3 +341,64 @@ fn restart_equals_whole_run() {
         }
     }
 }
+
+/// Mathieu equation `ẍ + ω²(1 + ε cos Ωt) x = 0` through the low-rank path
+/// (`K₀ = ω²`, one term α = [1] with `k(t) = εω² cos Ωt`). First-order
+/// averaging (Nayfeh & Mook, Nonlinear Oscillations, 1979, §5.4) puts the
+/// principal instability tongue at `Ω/ω ∈ 2(1 ∓ ε/4)` with growth exponent
+/// `μ = εω/4` at `Ω = 2ω`. With ε = 0.1 the O(ε²) corrections are ≈ 1 %,
+/// the envelope estimate from per-period maxima adds ≈ 1 %: 5 % tolerance on
+/// μ. Outside the tongue (Ω/ω = 1.8, 2.2) the response stays bounded.
+#[test]
+fn mathieu_instability_tongue() {
+    let omega: f64 = 2.0 * std::f64::consts::PI;
+    let eps = 0.1;
+    let growth = |ratio: f64| -> f64 {
+        let big = ratio * omega;
+        let base = newmark::DiagonalBase::new(vec![omega * omega], vec![0.0]).unwrap();
+        let mut sys = newmark::LowRankSystem::new(
+            base,
+            vec![newmark::RankOneTerm::dense(vec![1.0]).unwrap()],
+            Box::new(move |t, k| k[0] = eps * omega * omega * (big * t).cos()),
+            zero_load(),
+        )
+        .unwrap();
+        let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration).unwrap();
+        let periods = 60usize;
+        let per = 400usize;
+        let opts = RunOptions {
+            dt: 1.0 / per as f64,
+            n_steps: periods * per,
+            ..Default::default()
+        };
+        let init = InitialState {
+            t: 0.0,
+            u: vec![1e-3],
+            v: vec![0.0],
+            a: None,
+        };
+        let mut ch = [Channel::displacement("x", 0)];
+        let r = simulate(&mut sys, &mut integ, &init, &opts, &mut ch).unwrap();
+        let x = &r.channels[0];
+        let peak = |p: usize| {
+            x[p * per..(p + 1) * per]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        // growth exponent between periods 10 and 50 (transient of the initial condition gone)
+        (peak(50) / peak(10)).ln() / 40.0
+    };
+    let mu = growth(2.0);
+    let expected = eps * omega / 4.0;
+    assert!(
+        ((mu - expected) / expected).abs() < 0.05,
+        "μ = {mu}, expected {expected}"
+    );
+    for ratio in [1.8, 2.2] {
+        let m = growth(ratio);
+        assert!(
+            m.abs() < 0.05 * expected,
+            "Ω/ω = {ratio}: μ = {m} (bounded expected)"
+        );
+    }
+}

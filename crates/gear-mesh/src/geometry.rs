@@ -600,6 +600,37 @@ mod tests {
     }
 
     #[test]
+    fn transverse_module_reading() {
+        // the same gear given by its transverse module has the same radii
+        let a = g("a", 30, Hand::Right);
+        let mut at = a.clone();
+        at.module_basis = ModuleBasis::Transverse;
+        at.module_m = a.module_m / a.helix_angle_rad.cos();
+        let mut bt = g("b", 50, Hand::Left);
+        bt.module_basis = ModuleBasis::Transverse;
+        bt.module_m = at.module_m;
+        let p0 = GearPair::new("n", a, g("b", 50, Hand::Left)).unwrap();
+        let p1 = GearPair::new("t", at, bt).unwrap();
+        for k in 0..2 {
+            assert!((p0.geometry.base_radius_m[k] - p1.geometry.base_radius_m[k]).abs() < 1e-12);
+        }
+        assert!((p0.geometry.overlap_ratio - p1.geometry.overlap_ratio).abs() < 1e-12);
+    }
+
+    #[test]
+    fn internal_balanced_shift_keeps_centre_distance() {
+        let mut p = g("p", 30, Hand::Right);
+        let mut r = g("r", 90, Hand::Right).internal();
+        p.profile_shift = 0.2;
+        r.profile_shift = -0.2;
+        let pair = GearPair::new("pr", p, r).unwrap();
+        let geo = &pair.geometry;
+        let a = geo.reference_radius_m[1] - geo.reference_radius_m[0];
+        assert!((geo.centre_distance_m - a).abs() < 1e-12);
+        assert!(geo.contact_ratio > 1.0);
+    }
+
+    #[test]
     fn approach_and_recess_add_up_to_path_of_contact() {
         for (z1, z2, internal) in [(27, 48, false), (48, 123, true), (23, 104, false)] {
             let h2 = if internal { Hand::Right } else { Hand::Left };

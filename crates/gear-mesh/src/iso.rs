@@ -277,6 +277,44 @@ mod tests {
     }
 
     #[test]
+    fn load_factor_and_modulus_scale_c_prime() {
+        use crate::geometry::{GearPair, GearParams, Hand};
+        let b = 20f64.to_radians();
+        let pair = GearPair::new(
+            "x",
+            GearParams::new("a", 27, 0.012, 0.3, b, Hand::Left),
+            GearParams::new("b", 48, 0.012, 0.3, b, Hand::Right),
+        )
+        .unwrap();
+        let base = iso_stiffness(&pair, &IsoOptions::default()).unwrap();
+        // (the absolute values are checked against mesh_check.py in the validation cases)
+        let light = IsoOptions {
+            specific_load_n_per_mm: Some(50.0),
+            ..Default::default()
+        };
+        let l = iso_stiffness(&pair, &light).unwrap();
+        assert!((l.c_prime / base.c_prime - 0.5f64.powf(0.25)).abs() < 1e-12);
+        let heavy = IsoOptions {
+            specific_load_n_per_mm: Some(300.0),
+            modulus_ratio: 0.5,
+            ..Default::default()
+        };
+        let h = iso_stiffness(&pair, &heavy).unwrap();
+        assert!((h.c_prime / base.c_prime - 0.5).abs() < 1e-12);
+        assert!((h.c_gamma_beta / h.c_gamma_alpha - 0.85).abs() < 1e-12);
+        assert!(
+            iso_stiffness(
+                &pair,
+                &IsoOptions {
+                    c_m: -1.0,
+                    ..Default::default()
+                }
+            )
+            .is_err()
+        );
+    }
+
+    #[test]
     fn blank_factor_limits() {
         assert_eq!(blank_factor(BlankFactor::Solid, 0.3, 0.01), 1.0);
         // b_s = b: ln(1) = 0 → C_R = 1

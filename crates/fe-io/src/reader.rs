@@ -403,6 +403,8 @@ impl Parser {
         dir: Option<&Path>,
         depth: usize,
     ) -> Result<Loc, InpError> {
+        // A UTF-8 byte-order mark (Windows editors) is not content.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut kw: Option<(String, Loc)> = None;
         let mut last = Loc { file, line: 1 };
         for (i, raw) in text.split('\n').enumerate() {

@@ -188,6 +188,15 @@ pub fn vtu_string(mesh: &Mesh, fields: &[NodalField]) -> Result<String, InpError
         return Err(err(format!("node {} has non-finite coordinates", node.id)));
     }
 
+    // Node id -> position, built here rather than taken from
+    // `Mesh::node_index`, so that meshes whose `nodes` were pushed directly
+    // (without `Mesh::add_node`) export too.
+    let mut index = std::collections::HashMap::with_capacity(n);
+    for (i, p) in mesh.nodes.iter().enumerate() {
+        if index.insert(p.id, i).is_some() {
+            return Err(err(format!("node id {} appears twice", p.id)));
+        }
+    }
     // Connectivity as node indices, in VTK order.
     let n_cells = mesh.n_elements();
     let mut conn = Vec::new();
@@ -204,7 +213,7 @@ pub fn vtu_string(mesh: &Mesh, fields: &[NodalField]) -> Result<String, InpError
                 )));
             }
             for &k in vtk_order(b.kind) {
-                let idx = mesh.node_index(c[k]).ok_or_else(|| {
+                let idx = index.get(&c[k]).copied().ok_or_else(|| {
                     err(format!(
                         "element {id} references node {}, which is not defined",
                         c[k]

@@ -295,6 +295,12 @@ fn steps_frequency_and_static() {
 }
 
 #[test]
+fn utf8_byte_order_mark_is_ignored() {
+    let r = ok(&format!("\u{feff}{BASE}"));
+    assert_eq!(r.mesh.nodes.len(), 3);
+}
+
+#[test]
 fn comments_blank_lines_mixed_case_crlf() {
     let text = BASE
         .replace("*NODE", "** comment\n\n*node")

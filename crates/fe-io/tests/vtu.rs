@@ -145,3 +145,16 @@ fn names_are_xml_escaped() {
     let p = parse(&text);
     assert_eq!(point_array(&p, "a<b>&\"c\""), vec![1.0; 7]);
 }
+
+#[test]
+fn mesh_with_directly_pushed_nodes_exports() {
+    let mut m = mesh("frame.inp");
+    let mut raw = Mesh::new();
+    raw.nodes = m.nodes.clone();
+    raw.blocks = std::mem::take(&mut m.blocks);
+    let p = parse(&vtu_string(&raw, &[]).unwrap());
+    assert_eq!(p.num_points(), 7);
+    raw.nodes.push(raw.nodes[0].clone());
+    let e = vtu_string(&raw, &[]).unwrap_err().to_string();
+    assert!(e.contains("node id 1 appears twice"), "{e}");
+}

@@ -28,6 +28,23 @@
 //! **References**: physics.md §4.1–4.2; Jonkman et al., OpenFAST
 //! documentation (output channel lists of ElastoDyn); de Boor, *A Practical
 //! Guide to Splines* (natural cubic spline).
+//!
+//! ```
+//! use fe_core::{CscMatrix, DofMap, Excitation, ExcitationContext};
+//! use platform::{BaseExcitation, Harmonic, PlatformMotion, RelativeWind};
+//! # fn main() -> platform::Result<()> {
+//! let motion = PlatformMotion::harmonic(Harmonic::pitch_deg(2.0, 0.1));
+//! // relative wind: Δv(t) to add to the free wind (paper Eq. 18)
+//! let rel = RelativeWind::new(motion.clone(), 80.0)?;
+//! assert!((rel.disturbance(2.5)? - 1.7546).abs() < 1e-3);
+//! // base excitation of one 100 kg / 3 kg·m² node at the hub, 80 m above the pitch centre
+//! let mass = CscMatrix::diagonal(&[100.0, 100.0, 100.0, 3.0, 3.0, 3.0]);
+//! let base = BaseExcitation::new(&mass, &DofMap::new(1), &[[0.0, 0.0, 0.0]], [0.0, -80.0, 0.0], motion)?;
+//! let mut load = vec![0.0; 6];
+//! base.add_load(&ExcitationContext::at(0.0), &mut load)?;
+//! assert!(load[2] > 0.0); // x = A cos: at t = 0 the hub accelerates upwind, inertia pushes downwind
+//! # Ok(()) }
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

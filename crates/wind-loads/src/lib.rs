@@ -32,6 +32,18 @@
 //! 21:717–724; Shinozuka & Deodatis (1991) Appl. Mech. Rev. 44:191–204;
 //! IEC 61400-1; Heier, *Grid Integration of Wind Energy Conversion Systems*;
 //! Steele, Lea & Flood (2014) SplitMix.
+//!
+//! ```
+//! use wind_loads::{AeroTorque, Turbine, Turbulence, TurbulenceParams};
+//! # fn main() -> wind_loads::Result<()> {
+//! let torque = AeroTorque::new(Turbine::paper_1p5mw())?
+//!     .with_wind(Turbulence::new(TurbulenceParams::default())?)
+//!     .with_shear(true)
+//!     .with_shadow(true);
+//! let t = torque.torque(12.5, None)?; // N·m at t = 12.5 s, azimuth from 17.2 rpm
+//! assert!(t > 5e5 && t < 9e5);
+//! # Ok(()) }
+//! ```
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

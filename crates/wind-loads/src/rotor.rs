@@ -19,6 +19,10 @@
 //! `v_eq^ts = m V_h/(B R²) Σ_b [ a²/sin²θ_b · ln(R² sin²θ_b/x² + 1) − 2a²R²/(R² sin²θ_b + x²) ]`,
 //! `m = 1 + α(α−1)R²/(8H²)` (paper Eq. 16 with 3 → B). As `sin θ_b → 0` the
 //! bracket tends to `−a²R²/x²`; a series is used for small `sin²θ_b`.
+//! At `θ_b = 90°, 270°` the bracket is not zero (potential flow speeds the
+//! wind up beside the tower: `+0.031 m/s` for Table 3), so the shadow term
+//! jumps there, as in Dolan & Lehn's model; its spectrum therefore decays
+//! slowly (3p, 6p, 9p, … all visible).
 
 use std::f64::consts::PI;
 

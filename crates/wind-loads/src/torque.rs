@@ -8,7 +8,7 @@
 //! The steady term follows the power curve at the *instantaneous* hub wind,
 //! which is how the paper computes the torque under turbulence (Fig. 11b);
 //! combined with shear and shadow it uses Eq. 17's linearised disturbance
-//! about that instantaneous wind (physics.md §3.2, [A]). physics.md §9.7
+//! about that instantaneous wind (physics.md §3.2, an assumption). physics.md §9.7
 //! notes that the two are not mutually consistent (dP/dv ≈ 0 at 15 m/s on
 //! the surrogate curve, whereas Eq. 17 uses 2T₀/V_h); [`DisturbanceGain`]
 //! offers the curve slope as the alternative.

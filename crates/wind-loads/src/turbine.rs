@@ -1,7 +1,7 @@
 //! Turbine description and steady power / torque models (physics.md §3.3).
 //!
 //! The paper's 1.5 MW fixed-speed turbine (Table 3) runs at a constant
-//! 17.2 rpm; its power curve (paper Fig. 10, from its ref. [43]) is not
+//! 17.2 rpm; its power curve (paper Fig. 10, from its ref. 43) is not
 //! tabulated. The built-in sample [`Turbine::paper_1p5mw`] therefore uses the
 //! **Heier / MathWorks generic C_p(λ, β) surrogate** at β = 0:
 //!

@@ -8,7 +8,7 @@
 //! band edges: `fᵢ = f_min + i Δf`, `i = 0 … N−1`, `Δf = (f_max − f_min)/(N − 1)`
 //! (the grid of physics.md's example: 100 lines 0.1, 0.2, …, 10 Hz). Each line
 //! carries the variance `S_u(fᵢ) Δf` of the band `fᵢ ± Δf/2`. The phases
-//! `φᵢ = 2π uᵢ` come from [`SplitMix64`](crate::rng::SplitMix64) seeded with
+//! `φᵢ = 2π uᵢ` come from [`crate::rng::SplitMix64`] seeded with
 //! [`TurbulenceParams::seed`], drawn in line order, so a seed gives the same
 //! series on every machine and thread count.
 

@@ -160,4 +160,36 @@ mod tests {
         assert!(Rayleigh::from_two_frequencies(1.0, 0.1, 1.0, 0.1).is_err());
         assert!(Rayleigh::from_two_frequencies(-1.0, 0.1, 2.0, 0.1).is_err());
     }
+
+    #[test]
+    fn modal_damping_is_diagonal_in_modal_coordinates() {
+        let n = 5;
+        let m = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
+        let k = Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                200.0
+            } else if i.abs_diff(j) == 1 {
+                -90.0
+            } else {
+                0.0
+            }
+        });
+        let modes = crate::modal::dense_modes(&m, &k, None).unwrap();
+        let omega: Vec<f64> = modes.lambda.iter().map(|l| l.sqrt()).collect();
+        let zeta = [0.01, 0.02, 0.03, 0.04, 0.05];
+        let c = modal_damping_matrix(&m, &modes.phi, &omega, &zeta).unwrap();
+        let d = modes.phi.transpose() * &c * &modes.phi;
+        let scale = 2.0 * 0.05 * omega[n - 1];
+        for i in 0..n {
+            for j in 0..n {
+                let want = if i == j {
+                    2.0 * zeta[i] * omega[i]
+                } else {
+                    0.0
+                };
+                // round-off of two mass-normalised transforms: 1e-12 of the largest entry
+                assert!((d[(i, j)] - want).abs() < 1e-12 * scale, "({i},{j})");
+            }
+        }
+    }
 }

@@ -332,3 +332,46 @@ fn check_state(u: &[f64], v: &[f64], a: &[f64], step: usize, time: f64, limit: f
     // finite entries whose sum overflowed: not an error
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lowrank::{DiagonalBase, LowRankSystem};
+    use crate::scheme::{NewmarkIntegrator, Scheme};
+
+    #[test]
+    fn decimation_and_channels() {
+        let base = DiagonalBase::new(vec![4.0, 9.0], vec![0.0, 0.0]).unwrap();
+        let mut sys =
+            LowRankSystem::new(base, vec![], Box::new(|_t, _k| {}), crate::zero_load()).unwrap();
+        let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration).unwrap();
+        let opts = RunOptions {
+            dt: 0.01,
+            n_steps: 25,
+            decimation: 10,
+            store_states: true,
+            ..Default::default()
+        };
+        let init = InitialState {
+            t: 1.0,
+            u: vec![1.0, 0.5],
+            v: vec![0.0, 0.0],
+            a: None,
+        };
+        let mut calls = 0usize;
+        let mut ch = [Channel::new("calls", |_t, _u, _v, _a| {
+            calls += 1;
+            calls as f64
+        })];
+        let r = simulate(&mut sys, &mut integ, &init, &opts, &mut ch).unwrap();
+        // steps 0, 10, 20 are output; 25 steps taken
+        assert_eq!(r.times.len(), 3);
+        assert!((r.times[2] - 1.2).abs() < 1e-12);
+        assert_eq!(r.states.len(), 3);
+        assert_eq!(r.channels[0], vec![1.0, 2.0, 3.0]);
+        assert!((r.final_state.t - 1.25).abs() < 1e-12);
+        assert_eq!(r.steps, 25);
+        // consistent initial acceleration a₀ = −λ u₀
+        assert_eq!(r.states[0].a, vec![-4.0, -4.5]);
+    }
+}

@@ -458,10 +458,18 @@ impl ConstantPart for DiagonalBase {
 /// writes the m coefficients `k_m(t)` (N/m, into a zeroed slice), `load(t, f)`
 /// adds `F(t)` (N). The constant part is factored once per coefficient set;
 /// time variation of `k_m` never triggers a refactorization.
+///
+/// Optional rank-one damping `Σ_m d_m(t) α_m α_mᵀ` on the same directions
+/// (e.g. mesh damping, N·s/m) enters the capacitance the same way
+/// (physics.md §8.2): `E = c_k diag(k) + c_c diag(d)`; see
+/// [`LowRankSystem::with_damping`].
 pub struct LowRankSystem<B: ConstantPart> {
     base: B,
     terms: Vec<RankOneTerm>,
     stiffness: TimeFn,
+    damping: Option<TimeFn>,
+    dv: Vec<f64>,
+    e: Vec<f64>,
     load: TimeFn,
     key: Option<ImplicitCoefficients>,
     z: Vec<f64>,
@@ -517,6 +525,9 @@ impl<B: ConstantPart> LowRankSystem<B> {
             base,
             terms,
             stiffness,
+            damping: None,
+            dv: vec![0.0; m],
+            e: vec![0.0; m],
             load,
             key: None,
             z: vec![0.0; n * m],
@@ -530,6 +541,14 @@ impl<B: ConstantPart> LowRankSystem<B> {
             pu: vec![0.0; m],
             solves: 0,
         })
+    }
+
+    /// Add time-varying rank-one damping: `damping(t, d)` writes the m
+    /// coefficients `d_m(t)` (N·s/m, into a zeroed slice) of
+    /// `Σ d_m α_m α_mᵀ`, added to C.
+    pub fn with_damping(mut self, damping: TimeFn) -> Self {
+        self.damping = Some(damping);
+        self
     }
 
     /// Number of rank-one terms.
@@ -614,7 +633,21 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
                 self.g[j] = py;
             }
         }
-        // g ← g − W κ; capacitance I + E W with E = c_k diag(k); h = E g
+        if let Some(df) = self.damping.as_mut() {
+            self.dv.fill(0.0);
+            df(t, &mut self.dv);
+            for j in 0..m {
+                if self.dv[j] != 0.0 {
+                    self.kappa[j] += self.dv[j] * self.terms[j].dot(v_pred);
+                }
+                self.e[j] = co.c_k * self.kv[j] + co.c_c * self.dv[j];
+            }
+        } else {
+            for j in 0..m {
+                self.e[j] = co.c_k * self.kv[j];
+            }
+        }
+        // g ← g − W κ; capacitance I + E W with E = c_k diag(k) + c_c diag(d); h = E g
         for j in 0..m {
             let kj = self.kappa[j];
             for i in 0..m {
@@ -623,14 +656,14 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
         }
         for j in 0..m {
             for i in 0..m {
-                let e = co.c_k * self.kv[i];
-                self.cap[j * m + i] = e * self.w[j * m + i] + if i == j { 1.0 } else { 0.0 };
+                self.cap[j * m + i] =
+                    self.e[i] * self.w[j * m + i] + if i == j { 1.0 } else { 0.0 };
             }
         }
         for i in 0..m {
-            self.g[i] *= co.c_k * self.kv[i];
+            self.g[i] *= self.e[i];
         }
-        if co.c_k != 0.0 {
+        if self.e.iter().any(|&e| e != 0.0) {
             small_solve(
                 &mut self.cap,
                 m,
@@ -680,6 +713,14 @@ impl<B: ConstantPart> SecondOrderSystem for LowRankSystem<B> {
         for (term, &k) in self.terms.iter().zip(&self.kv) {
             let s = k * term.dot(u);
             term.axpy(-s, r);
+        }
+        if let Some(df) = self.damping.as_mut() {
+            self.dv.fill(0.0);
+            df(t, &mut self.dv);
+            for (term, &d) in self.terms.iter().zip(&self.dv) {
+                let s = d * term.dot(v);
+                term.axpy(-s, r);
+            }
         }
         Ok(())
     }

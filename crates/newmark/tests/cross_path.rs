@@ -344,3 +344,54 @@ fn example_problem_paths_agree() {
         assert!(d < 1e-10, "{name}: {d}");
     }
 }
+
+/// Rank-one damping `Σ d_m α_m α_mᵀ` (mesh damping) through the Woodbury
+/// path equals a dense system with those terms added to C (constant d here,
+/// time-varying k), to the same round-off tolerance as above.
+#[test]
+fn rank_one_damping_matches_dense() {
+    let p = problem();
+    let d: Vec<f64> = (0..NT).map(|j| 0.8 + 0.1 * j as f64).collect();
+    let mut c_full = p.c.clone();
+    newmark::assemble_dense_stiffness(&p.c, &p.terms, &d, c_full.as_mut());
+    let (k0, terms, w) = (p.k0.clone(), p.terms.clone(), p.omega_mesh);
+    let mut reference = DenseSystem::time_varying(
+        p.m.clone(),
+        c_full,
+        Box::new(move |t, kmat| {
+            let dk: Vec<f64> = (0..NT).map(|j| common::k_increment(j, t, w)).collect();
+            newmark::assemble_dense_stiffness(&k0, &terms, &dk, kmat);
+        }),
+        load_fn(),
+    )
+    .unwrap();
+    let d2 = d.clone();
+    let mut lr = LowRankSystem::new(
+        DenseBase::new(p.m.clone(), p.c.clone(), p.k0.clone()).unwrap(),
+        p.terms.clone(),
+        stiffness_fn(p.omega_mesh),
+        load_fn(),
+    )
+    .unwrap()
+    .with_damping(Box::new(move |_t, dv| dv.copy_from_slice(&d2)));
+    for scheme in [
+        Scheme::AverageAcceleration,
+        Scheme::GeneralizedAlpha { rho_inf: 0.8 },
+    ] {
+        let u_ref = all_states(&run(&mut reference, scheme, 800));
+        let u = all_states(&run(&mut lr, scheme, 800));
+        let diff = common::rel_diff(&u, &u_ref);
+        assert!(diff < 1e-10, "{scheme:?}: {diff}");
+    }
+    // and the damping does damp: without it the response differs
+    let mut undamped = LowRankSystem::new(
+        DenseBase::new(p.m.clone(), p.c.clone(), p.k0.clone()).unwrap(),
+        p.terms.clone(),
+        stiffness_fn(p.omega_mesh),
+        load_fn(),
+    )
+    .unwrap();
+    let u0 = all_states(&run(&mut undamped, Scheme::AverageAcceleration, 800));
+    let u1 = all_states(&run(&mut lr, Scheme::AverageAcceleration, 800));
+    assert!(common::rel_diff(&u0, &u1) > 1e-3);
+}

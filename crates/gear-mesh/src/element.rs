@@ -79,6 +79,7 @@ pub struct MeshElement<S: MeshStiffness = StiffnessModel> {
     id: usize,
     nodes: [usize; 2],
     kind: MeshKind,
+    layout: MeshLayout,
     vector: MeshVector,
     stiffness: S,
     position: f64,
@@ -104,6 +105,7 @@ impl<S: MeshStiffness> MeshElement<S> {
             id,
             nodes,
             kind: layout.kind,
+            layout: *layout,
             vector,
             stiffness,
             position: 0.0,
@@ -138,6 +140,22 @@ impl<S: MeshStiffness> MeshElement<S> {
     pub fn with_contact(mut self, contact: ToothContact) -> Self {
         self.contact = contact;
         self
+    }
+
+    /// The layout the element was built from.
+    pub fn layout(&self) -> &MeshLayout {
+        &self.layout
+    }
+
+    /// Switch the loaded flank (κ → −κ) and recompute α. Use it after a
+    /// static solve under the mean torque for any mesh whose force came out
+    /// tensile (physics.md §1.2, "robust rule for code").
+    pub fn flip_flank(&mut self) -> Result<()> {
+        let mut l = self.layout;
+        l.flank = l.flank.flipped();
+        self.vector = mesh_vector(&l, self.id)?;
+        self.layout = l;
+        Ok(())
     }
 
     /// Element id.
@@ -424,6 +442,20 @@ mod tests {
         let mut lin = el(1e9);
         assert!(lin.update_contact(&qn));
         assert!(lin.force(&qn) < 0.0);
+    }
+
+    #[test]
+    fn flipping_the_flank_mirrors_the_transverse_part() {
+        let mut e = el(1e9);
+        let a0 = *e.alpha();
+        e.flip_flank().unwrap();
+        assert_eq!(e.layout().flank, Flank::Negative);
+        let a1 = *e.alpha();
+        // the torsional entries change sign, the radial (separating) part stays
+        assert!((a0[5] + a1[5]).abs() < 1e-14 && (a0[11] + a1[11]).abs() < 1e-14);
+        assert!((a0[0] - a1[0]).abs() < 1e-14); // pitch point on +x: radial = x
+        e.flip_flank().unwrap();
+        assert_eq!(*e.alpha(), a0);
     }
 
     #[test]

@@ -19,7 +19,8 @@
 //!   [`Turbine::paper_1p5mw`];
 //! * [`torque`]: the aerodynamic torque of Eq. 17 with any combination of
 //!   turbulence, shear, shadow and additive wind disturbances (the platform's
-//!   relative wind, Eq. 18), as an [`fe_core::Excitation`].
+//!   relative wind, Eq. 18), as an [`fe_core::Excitation`];
+//! * [`azimuth`]: rotor azimuth integrated from a rotor-speed history.
 //!
 //! **Non-goals**: blade-element momentum, dynamic stall, variable-speed or
 //! pitch control, rotor-speed dynamics (the rotor speed is constant; a
@@ -49,6 +50,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod azimuth;
 pub mod error;
 pub mod rng;
 pub mod rotor;
@@ -58,6 +60,7 @@ pub mod turbine;
 pub mod turbulence;
 pub mod validation;
 
+pub use azimuth::AzimuthTable;
 pub use error::{Result, WindError};
 pub use rotor::RotorGeometry;
 pub use series::{ConstantWind, FnWind, HarmonicWind, WindSeries, WindSpeed};

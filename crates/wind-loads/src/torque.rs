@@ -19,6 +19,7 @@
 
 use fe_core::{CoreError, Excitation, ExcitationContext};
 
+use crate::azimuth::AzimuthTable;
 use crate::error::{Result, WindError};
 use crate::series::{ConstantWind, WindSpeed};
 use crate::turbine::Turbine;
@@ -34,7 +35,7 @@ pub enum DisturbanceGain {
 }
 
 /// Where the rotor azimuth comes from.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum AzimuthSource {
     /// The context's azimuth when finite, else `θ₀ + ω t` (rad).
     ContextOrFixedSpeed {
@@ -46,6 +47,9 @@ pub enum AzimuthSource {
         /// Azimuth of blade 1 at t = 0 (rad, 0 = up).
         initial_rad: f64,
     },
+    /// Integrated from a rotor-speed history (e.g. OpenFAST `RotSpeed`);
+    /// the steady torque still uses the turbine's fixed rotor speed.
+    Integrated(std::sync::Arc<AzimuthTable>),
 }
 
 impl Default for AzimuthSource {
@@ -172,13 +176,14 @@ impl AeroTorque {
     }
 
     /// Blade-1 azimuth (rad) at time `t` (s) given an optional known azimuth.
-    pub fn azimuth_at(&self, t: f64, known: Option<f64>) -> f64 {
-        match self.azimuth {
+    pub fn azimuth_at(&self, t: f64, known: Option<f64>) -> Result<f64> {
+        Ok(match &self.azimuth {
             AzimuthSource::ContextOrFixedSpeed { initial_rad } => {
                 known.unwrap_or(initial_rad + self.turbine.omega() * t)
             }
             AzimuthSource::FixedSpeed { initial_rad } => initial_rad + self.turbine.omega() * t,
-        }
+            AzimuthSource::Integrated(table) => table.azimuth(t)?,
+        })
     }
 
     /// Hub wind speed V_h(t) = v(t) + Σ Δv(t) (m/s), checked > 0.
@@ -200,7 +205,7 @@ impl AeroTorque {
     /// Evaluate every term at time `t` (s); `azimuth` as in [`Self::azimuth_at`].
     pub fn components(&self, t: f64, azimuth: Option<f64>) -> Result<TorqueComponents> {
         let v = self.hub_wind(t)?;
-        let theta = self.azimuth_at(t, azimuth);
+        let theta = self.azimuth_at(t, azimuth)?;
         let tb = &self.turbine;
         if !tb.check_wind(v, t)? {
             return Ok(TorqueComponents {
@@ -344,6 +349,26 @@ mod tests {
             exc.add_load(&ExcitationContext::at(0.0), &mut [0.0; 2])
                 .is_err()
         );
+    }
+
+    #[test]
+    fn integrated_azimuth_at_constant_speed_equals_fixed_speed() {
+        let tb = Turbine::paper_1p5mw();
+        let w = tb.omega();
+        let times: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+        let table = AzimuthTable::new(times.clone(), vec![w; times.len()], 0.2).unwrap();
+        let a = AeroTorque::new(tb.clone())
+            .unwrap()
+            .with_shadow(true)
+            .with_azimuth(AzimuthSource::Integrated(std::sync::Arc::new(table)));
+        let b = AeroTorque::new(tb)
+            .unwrap()
+            .with_shadow(true)
+            .with_azimuth(AzimuthSource::FixedSpeed { initial_rad: 0.2 });
+        for &t in &[0.0, 1.234, 7.7, 10.0] {
+            assert!((a.torque(t, None).unwrap() - b.torque(t, None).unwrap()).abs() < 1e-6);
+        }
+        assert!(a.torque(10.5, None).is_err());
     }
 
     #[test]

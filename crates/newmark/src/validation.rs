@@ -6,6 +6,9 @@
 //! * `newmark/forced-sdof`: forced damped SDOF from rest, average
 //!   acceleration; returns `x_end_m`, `v_end_m_per_s`, `peak_abs_x_m` and
 //!   `observed_order` (from runs at Δt, Δt/2, Δt/4, no reference needed).
+//! * `newmark/spectral-radius`: spectral radius of the one-step map at
+//!   `omega_dt` for HHT-α (α = −0.05, −0.1, −0.2), generalized-α
+//!   (ρ∞ = 0, 0.5, 0.8) and average acceleration.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -15,7 +18,7 @@ use faer::Mat;
 use crate::dense::DenseSystem;
 use crate::driver::{Channel, InitialState, RunOptions, simulate};
 use crate::error::{NewmarkError, Result};
-use crate::scheme::{NewmarkIntegrator, Scheme};
+use crate::scheme::{NewmarkIntegrator, Scheme, amplification_spectral_radius};
 
 /// Run the validation case in `case_dir` if `runner` is one of this crate's;
 /// `None` otherwise.
@@ -25,6 +28,7 @@ pub fn run(runner: &str, case_dir: &Path) -> Option<Result<BTreeMap<String, f64>
     }
     let out = match runner {
         "newmark/forced-sdof" => forced_sdof(case_dir),
+        "newmark/spectral-radius" => spectral_radius(case_dir),
         other => Err(NewmarkError::Validation {
             case: case_dir.display().to_string(),
             message: format!("unknown newmark runner {other}"),
@@ -104,4 +108,27 @@ fn forced_sdof(case_dir: &Path) -> Result<BTreeMap<String, f64>> {
         ("peak_abs_x_m".to_string(), peak),
         ("observed_order".to_string(), order),
     ]))
+}
+
+fn spectral_radius(case_dir: &Path) -> Result<BTreeMap<String, f64>> {
+    let p = parameters(case_dir)?;
+    let wdt = number(&p, "omega_dt", case_dir)?;
+    let mut out = BTreeMap::new();
+    for alpha in [-0.05, -0.1, -0.2] {
+        out.insert(
+            format!("rho_hht_alpha_{alpha}"),
+            amplification_spectral_radius(Scheme::Hht { alpha }, wdt, 0.0)?,
+        );
+    }
+    for rho_inf in [0.0, 0.5, 0.8] {
+        out.insert(
+            format!("rho_generalized_alpha_{rho_inf:.1}"),
+            amplification_spectral_radius(Scheme::GeneralizedAlpha { rho_inf }, wdt, 0.0)?,
+        );
+    }
+    out.insert(
+        "rho_average_acceleration".into(),
+        amplification_spectral_radius(Scheme::AverageAcceleration, wdt, 0.0)?,
+    );
+    Ok(out)
 }

@@ -116,7 +116,7 @@ fn operating_torques_load_every_mesh_in_compression() {
     }
     // fixed DOFs: ring pitch nodes, spins of the sun (generator reaction via the
     // sun shaft), gear 2 and gear 4 (output of each parallel stage)
-    let mut fixed = vec![false; N];
+    let mut fixed = [false; N];
     for node in 4..=6 {
         for d in 0..6 {
             fixed[6 * node + d] = true;

@@ -1,0 +1,529 @@
+//! Craig–Bampton reduction of a sparse component (physics.md §7; Craig &
+//! Bampton, AIAA J. 6(7), 1968).
+//!
+//! Partition the component's DOFs into boundary `b` (kept physical) and
+//! interior `i`. With the static constraint modes `Ψ = −K_ii⁻¹ K_ib` and the
+//! lowest `n_k` mass-normalised fixed-interface modes `Φ` of
+//! `K_ii φ = ω² M_ii φ`,
+//!
+//! ```text
+//! [u_b; u_i] = T [u_b; q],   T = [[I, 0], [Ψ, Φ]],
+//! K_r = Tᵀ K T = [[K_bb + K_bi Ψ, 0], [0, Ω²]],   M_r = Tᵀ M T.
+//! ```
+//!
+//! # Implementation
+//! * One sparse Cholesky of `K_ii` (fe-core's [`SparseCholesky`]: AMD order,
+//!   sequential), one block solve of all `n_b` right-hand sides `−K_ib`.
+//! * `Φ` from fe-core's [`solve_modes`] (shift-invert Lanczos with Sturm
+//!   check; dense for small interiors), by count or by cut-off frequency
+//!   (the count below the cut-off comes from a Sturm count of
+//!   `K_ii − ω_c² M_ii`).
+//! * `M_r` from sparse × dense products (`M_ii Ψ`, `M_bi Ψ`, `M_bi Φ`, `M_ii Φ`);
+//!   no n×n dense matrix is formed. `K_r`'s modal block is `diag(ω²)` and
+//!   its coupling block is exactly zero (it is `Φᵀ(K_ib + K_ii Ψ)`, zero up
+//!   to the round-off of the solve).
+//! * With `n_k = 0` this is Guyan (static) reduction.
+//!
+//! # Cost and memory
+//! Factor of `K_ii`: `nnz(L)` floats (the dominant memory for shells and
+//! solids); `Ψ`: `n_i · n_b` floats; `Φ`: `n_i · n_k` floats; the modal solve
+//! factors `K_ii − σ M_ii` once more and keeps a Lanczos basis of about
+//! `3 · n_i · 2n_k` floats. Time: one factorization (O(Σ c_j²)), `n_b + ~4 n_k`
+//! triangular solve pairs (O(nnz(L)) each) and O(nnz · (n_b + n_k)) products.
+
+use std::time::Instant;
+
+use faer::MatMut;
+use fe_core::linalg::{SparseCholesky, sturm_count};
+use fe_core::modal::{ModalOptions, solve_modes};
+use fe_core::{CscMatrix, Substructure};
+
+use crate::error::{CmsError, Result};
+use crate::sparse_ops::{at_b, dense_sym_to_csc, sp_dense, transpose};
+
+/// How many fixed-interface modes to keep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModeSelection {
+    /// Keep this many lowest modes (0: Guyan reduction). Capped at the
+    /// number of interior DOFs.
+    Count(usize),
+    /// Keep every fixed-interface mode below this frequency (Hz), at most
+    /// [`CbOptions::max_modes`].
+    CutoffHz(f64),
+}
+
+/// Options of [`CraigBampton::reduce`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CbOptions {
+    /// Which fixed-interface modes to keep.
+    pub modes: ModeSelection,
+    /// Cap on the number of modes for [`ModeSelection::CutoffHz`] (an error
+    /// when the cut-off asks for more).
+    pub max_modes: usize,
+    /// Options of the fixed-interface eigen solve (`modes` is overwritten).
+    pub modal: ModalOptions,
+    /// Modal damping ratio ζ (–) of the fixed-interface modes: when set, the
+    /// reduced damping is `2ζω_k` on the diagonal of the modal block and zero
+    /// elsewhere (the interface block gets its damping from the elements
+    /// attached in the assembled system, or from Rayleigh damping there).
+    pub modal_damping_ratio: Option<f64>,
+}
+
+impl Default for CbOptions {
+    fn default() -> Self {
+        CbOptions {
+            modes: ModeSelection::Count(20),
+            max_modes: 1000,
+            modal: ModalOptions::default(),
+            modal_damping_ratio: None,
+        }
+    }
+}
+
+impl CbOptions {
+    /// Default options keeping `n` fixed-interface modes.
+    pub fn with_modes(n: usize) -> Self {
+        CbOptions {
+            modes: ModeSelection::Count(n),
+            ..Default::default()
+        }
+    }
+
+    /// Guyan (static) reduction: no fixed-interface modes.
+    pub fn guyan() -> Self {
+        Self::with_modes(0)
+    }
+
+    /// Check the options.
+    pub fn validate(&self) -> Result<()> {
+        if let ModeSelection::CutoffHz(f) = self.modes {
+            if !(f > 0.0) || !f.is_finite() {
+                return Err(CmsError::Invalid(format!(
+                    "cut-off frequency must be positive and finite, got {f} Hz"
+                )));
+            }
+        }
+        if let Some(z) = self.modal_damping_ratio {
+            if !(z >= 0.0) || !z.is_finite() {
+                return Err(CmsError::Invalid(format!(
+                    "modal damping ratio must be ≥ 0 and finite, got {z}"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Work and memory figures of one reduction.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReductionStats {
+    /// Component DOFs.
+    pub n_full: usize,
+    /// Interior DOFs.
+    pub n_interior: usize,
+    /// Entries of the Cholesky factor of `K_ii`.
+    pub nnz_factor: usize,
+    /// Wall time of the factorization and constraint-mode solve (s).
+    pub time_constraint_modes_s: f64,
+    /// Wall time of the fixed-interface eigen solve (s).
+    pub time_normal_modes_s: f64,
+    /// Wall time of the projections (s).
+    pub time_projection_s: f64,
+    /// Estimated peak memory of the reduction (bytes): factor (values and
+    /// row indices), Ψ, Φ, `M_ii Ψ`, Lanczos basis.
+    pub memory_estimate_bytes: usize,
+}
+
+/// A Craig–Bampton (or Guyan) reduced component.
+///
+/// Reduced coordinates: `[u_b (boundary order as given); q]`.
+#[derive(Debug, Clone)]
+pub struct CraigBampton {
+    pub(crate) n_full: usize,
+    pub(crate) boundary: Vec<usize>,
+    pub(crate) interior: Vec<usize>,
+    /// Constraint modes, `n_i × n_b` column-major.
+    pub(crate) psi: Vec<f64>,
+    /// Fixed-interface modes, `n_i × n_k` column-major (mass-normalised).
+    pub(crate) phi: Vec<f64>,
+    pub(crate) eigenvalues: Vec<f64>,
+    pub(crate) kr: CscMatrix,
+    pub(crate) mr: CscMatrix,
+    pub(crate) cr: Option<CscMatrix>,
+    pub(crate) stats: ReductionStats,
+}
+
+fn check_dofs(what: &'static str, dofs: &[usize], n: usize) -> Result<()> {
+    let mut seen = vec![false; n];
+    for &d in dofs {
+        if d >= n {
+            return Err(CmsError::DofOutOfRange { what, dof: d, n });
+        }
+        if seen[d] {
+            return Err(CmsError::Invalid(format!("{what}: DOF {d} listed twice")));
+        }
+        seen[d] = true;
+    }
+    Ok(())
+}
+
+impl CraigBampton {
+    /// Reduce the component `(k, m)` (`n×n`, full symmetric storage, the
+    /// component's own DOF numbering) keeping `boundary` physical.
+    ///
+    /// `K_ii` must be positive definite: the boundary DOFs must hold every
+    /// rigid-body motion of the component (a free component is fine when
+    /// its boundary DOFs fix it statically, e.g. one 6-DOF node).
+    pub fn reduce(
+        k: &CscMatrix,
+        m: &CscMatrix,
+        boundary: &[usize],
+        opts: &CbOptions,
+    ) -> Result<Self> {
+        opts.validate()?;
+        let n = k.nrows();
+        if k.ncols() != n || m.nrows() != n || m.ncols() != n {
+            return Err(CmsError::Invalid(format!(
+                "K is {}×{} and M is {}×{}: both must be square and of one size",
+                k.nrows(),
+                k.ncols(),
+                m.nrows(),
+                m.ncols()
+            )));
+        }
+        if boundary.is_empty() {
+            return Err(CmsError::Invalid(
+                "no boundary DOFs: a Craig–Bampton component needs at least one interface DOF"
+                    .into(),
+            ));
+        }
+        check_dofs("boundary DOFs", boundary, n)?;
+        let mut is_b = vec![false; n];
+        for &d in boundary {
+            is_b[d] = true;
+        }
+        let interior: Vec<usize> = (0..n).filter(|&d| !is_b[d]).collect();
+        let (nb, ni) = (boundary.len(), interior.len());
+
+        let kbb = k.submatrix(boundary, boundary).to_dense();
+        let mbb = m.submatrix(boundary, boundary).to_dense();
+        let mut stats = ReductionStats {
+            n_full: n,
+            n_interior: ni,
+            ..Default::default()
+        };
+        if ni == 0 {
+            let kr = dense_sym_to_csc(nb, &kbb);
+            let mr = dense_sym_to_csc(nb, &mbb);
+            return Ok(CraigBampton {
+                n_full: n,
+                boundary: boundary.to_vec(),
+                interior,
+                psi: Vec::new(),
+                phi: Vec::new(),
+                eigenvalues: Vec::new(),
+                cr: opts
+                    .modal_damping_ratio
+                    .map(|_| dense_sym_to_csc(nb, &vec![0.0; nb * nb])),
+                kr,
+                mr,
+                stats,
+            });
+        }
+        let kii = k.submatrix(&interior, &interior);
+        let kib = k.submatrix(&interior, boundary);
+        let mii = m.submatrix(&interior, &interior);
+        let mib = m.submatrix(&interior, boundary);
+
+        // --- constraint modes Ψ = −K_ii⁻¹ K_ib (one factorization, block solve)
+        let t0 = Instant::now();
+        let chol = SparseCholesky::new(
+            &kii,
+            "K_ii (do the boundary DOFs hold every rigid-body motion of the component?)",
+        )
+        .map_err(CmsError::core("Craig–Bampton: factorization of K_ii"))?;
+        stats.nnz_factor = chol.nnz_l();
+        let mut psi = kib.to_dense();
+        psi.iter_mut().for_each(|v| *v = -*v);
+        chol.solve_in_place(MatMut::from_column_major_slice_mut(&mut psi, ni, nb));
+        if let Some(p) = psi.iter().position(|v| !v.is_finite()) {
+            return Err(CmsError::Invalid(format!(
+                "constraint mode {} is not finite at interior DOF {}",
+                p / ni,
+                interior[p % ni]
+            )));
+        }
+        drop(chol);
+        stats.time_constraint_modes_s = t0.elapsed().as_secs_f64();
+
+        // --- fixed-interface modes Φ
+        let t1 = Instant::now();
+        let nk = match opts.modes {
+            ModeSelection::Count(c) => c.min(ni),
+            ModeSelection::CutoffHz(f) => {
+                let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+                let c = sturm_count(&kii, &mii, w2).map_err(CmsError::core(
+                    "Craig–Bampton: Sturm count below the cut-off",
+                ))?;
+                if c > opts.max_modes {
+                    return Err(CmsError::Invalid(format!(
+                        "{c} fixed-interface modes lie below {f} Hz, more than max_modes = {}",
+                        opts.max_modes
+                    )));
+                }
+                c.min(ni)
+            }
+        };
+        let (phi, eigenvalues) = if nk > 0 {
+            let mo = ModalOptions {
+                modes: nk,
+                ..opts.modal.clone()
+            };
+            let res = solve_modes(&kii, &mii, &mo)
+                .map_err(CmsError::core("Craig–Bampton: fixed-interface modes"))?;
+            let mut phi = Vec::with_capacity(ni * nk);
+            for v in res.modes.iter().take(nk) {
+                phi.extend_from_slice(v);
+            }
+            (phi, res.eigenvalues[..nk].to_vec())
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        stats.time_normal_modes_s = t1.elapsed().as_secs_f64();
+
+        // --- projections
+        let t2 = Instant::now();
+        let nr = nb + nk;
+        let kbi = transpose(&kib);
+        let mbi = transpose(&mib);
+        let kbi_psi = sp_dense(&kbi, &psi, nb);
+        let mii_psi = sp_dense(&mii, &psi, nb);
+        let mbi_psi = sp_dense(&mbi, &psi, nb);
+        let psi_mii_psi = at_b(&psi, nb, &mii_psi, nb, ni);
+        let mut kr = vec![0.0; nr * nr];
+        let mut mr = vec![0.0; nr * nr];
+        for j in 0..nb {
+            for i in 0..nb {
+                kr[j * nr + i] = kbb[j * nb + i] + kbi_psi[j * nb + i];
+                mr[j * nr + i] = mbb[j * nb + i]
+                    + mbi_psi[j * nb + i]
+                    + mbi_psi[i * nb + j]
+                    + psi_mii_psi[j * nb + i];
+            }
+        }
+        if nk > 0 {
+            let mbi_phi = sp_dense(&mbi, &phi, nk);
+            let psi_mii_phi = at_b(&mii_psi, nb, &phi, nk, ni);
+            let mii_phi = sp_dense(&mii, &phi, nk);
+            let phi_mii_phi = at_b(&phi, nk, &mii_phi, nk, ni);
+            for c in 0..nk {
+                for i in 0..nb {
+                    let v = mbi_phi[c * nb + i] + psi_mii_phi[c * nb + i];
+                    mr[(nb + c) * nr + i] = v;
+                    mr[i * nr + nb + c] = v;
+                }
+                for r in 0..nk {
+                    mr[(nb + c) * nr + nb + r] = phi_mii_phi[c * nk + r];
+                }
+                kr[(nb + c) * nr + nb + c] = eigenvalues[c];
+            }
+        }
+        let cr = opts.modal_damping_ratio.map(|z| {
+            let mut c = vec![0.0; nr * nr];
+            for (j, &l) in eigenvalues.iter().enumerate() {
+                c[(nb + j) * nr + nb + j] = 2.0 * z * l.max(0.0).sqrt();
+            }
+            dense_sym_to_csc(nr, &c)
+        });
+        stats.time_projection_s = t2.elapsed().as_secs_f64();
+        let lanczos = if nk > 0 && ni > fe_core::modal::DENSE_LIMIT {
+            3 * ni * (2 * nk + 8)
+        } else {
+            0
+        };
+        stats.memory_estimate_bytes =
+            stats.nnz_factor * 16 + 8 * (ni * nb * 2 + ni * nk + lanczos + kii.nnz() + mii.nnz());
+        Ok(CraigBampton {
+            n_full: n,
+            boundary: boundary.to_vec(),
+            interior,
+            psi,
+            phi,
+            eigenvalues,
+            kr: dense_sym_to_csc(nr, &kr),
+            mr: dense_sym_to_csc(nr, &mr),
+            cr,
+            stats,
+        })
+    }
+
+    /// Guyan (static) reduction onto `boundary`: Craig–Bampton with no modes.
+    pub fn guyan(k: &CscMatrix, m: &CscMatrix, boundary: &[usize]) -> Result<Self> {
+        Self::reduce(k, m, boundary, &CbOptions::guyan())
+    }
+
+    /// Boundary DOFs (component numbering), in reduced order.
+    pub fn boundary(&self) -> &[usize] {
+        &self.boundary
+    }
+
+    /// Interior DOFs (component numbering), ascending.
+    pub fn interior(&self) -> &[usize] {
+        &self.interior
+    }
+
+    /// Eigenvalues `ω²` (rad²/s²) of the kept fixed-interface modes.
+    pub fn fixed_interface_eigenvalues(&self) -> &[f64] {
+        &self.eigenvalues
+    }
+
+    /// Frequencies (Hz) of the kept fixed-interface modes.
+    pub fn fixed_interface_frequencies_hz(&self) -> Vec<f64> {
+        self.eigenvalues
+            .iter()
+            .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .collect()
+    }
+
+    /// Constraint modes `Ψ` (`n_i × n_b`, column-major, rows in interior order).
+    pub fn constraint_modes(&self) -> &[f64] {
+        &self.psi
+    }
+
+    /// Fixed-interface modes `Φ` (`n_i × n_k`, column-major, mass-normalised).
+    pub fn normal_modes(&self) -> &[f64] {
+        &self.phi
+    }
+
+    /// Work and memory figures of the reduction.
+    pub fn stats(&self) -> &ReductionStats {
+        &self.stats
+    }
+
+    /// Whether the recovery data (Ψ, Φ) is present (it may be dropped to
+    /// save memory or file size; [`Substructure::recover`] then fails).
+    pub fn has_recovery(&self) -> bool {
+        self.interior.is_empty() || self.psi.len() == self.interior.len() * self.boundary.len()
+    }
+
+    /// The same reduction with only the lowest `nk` fixed-interface modes
+    /// (the reduced matrices of fewer modes are leading sub-blocks, so this
+    /// is exact and needs no new solve). `nk` above the kept count is an error.
+    pub fn truncated(&self, nk: usize) -> Result<CraigBampton> {
+        let (nb, ni, have) = (
+            self.boundary.len(),
+            self.interior.len(),
+            self.eigenvalues.len(),
+        );
+        if nk > have {
+            return Err(CmsError::Invalid(format!(
+                "cannot truncate to {nk} modes: only {have} were kept"
+            )));
+        }
+        let keep: Vec<usize> = (0..nb + nk).collect();
+        let phi = if self.phi.is_empty() {
+            Vec::new()
+        } else {
+            self.phi[..ni * nk].to_vec()
+        };
+        Ok(CraigBampton {
+            n_full: self.n_full,
+            boundary: self.boundary.clone(),
+            interior: self.interior.clone(),
+            psi: self.psi.clone(),
+            phi,
+            eigenvalues: self.eigenvalues[..nk].to_vec(),
+            kr: self.kr.submatrix(&keep, &keep),
+            mr: self.mr.submatrix(&keep, &keep),
+            cr: self.cr.as_ref().map(|c| c.submatrix(&keep, &keep)),
+            stats: self.stats.clone(),
+        })
+    }
+
+    /// Drop Ψ and Φ (recovery no longer possible).
+    pub fn drop_recovery(&mut self) {
+        self.psi = Vec::new();
+        self.phi = Vec::new();
+    }
+
+    /// Reduced stiffness as a dense column-major array.
+    pub fn kr_dense(&self) -> Vec<f64> {
+        self.kr.to_dense()
+    }
+
+    /// Reduced mass as a dense column-major array.
+    pub fn mr_dense(&self) -> Vec<f64> {
+        self.mr.to_dense()
+    }
+}
+
+impl Substructure for CraigBampton {
+    fn interface_dofs(&self) -> &[usize] {
+        &self.boundary
+    }
+
+    fn n_reduced(&self) -> usize {
+        self.boundary.len() + self.eigenvalues.len()
+    }
+
+    fn n_full(&self) -> usize {
+        self.n_full
+    }
+
+    fn reduced_stiffness(&self) -> &CscMatrix {
+        &self.kr
+    }
+
+    fn reduced_mass(&self) -> &CscMatrix {
+        &self.mr
+    }
+
+    fn reduced_damping(&self) -> Option<&CscMatrix> {
+        self.cr.as_ref()
+    }
+
+    fn recover(&self, reduced: &[f64]) -> fe_core::Result<Vec<f64>> {
+        let (nb, nk, ni) = (
+            self.boundary.len(),
+            self.eigenvalues.len(),
+            self.interior.len(),
+        );
+        if reduced.len() != nb + nk {
+            return Err(fe_core::CoreError::Dimension {
+                context: "CraigBampton::recover reduced coordinates",
+                expected: nb + nk,
+                got: reduced.len(),
+            });
+        }
+        if !self.has_recovery() {
+            return Err(fe_core::CoreError::InvalidArgument(
+                "this reduced component was stored without recovery data (Ψ, Φ)".into(),
+            ));
+        }
+        let mut u = vec![0.0; self.n_full];
+        for (c, &d) in self.boundary.iter().enumerate() {
+            u[d] = reduced[c];
+        }
+        let mut ui = vec![0.0; ni];
+        for c in 0..nb {
+            let x = reduced[c];
+            if x != 0.0 {
+                for (a, p) in ui.iter_mut().zip(&self.psi[c * ni..(c + 1) * ni]) {
+                    *a += p * x;
+                }
+            }
+        }
+        for c in 0..nk {
+            let x = reduced[nb + c];
+            if x != 0.0 {
+                for (a, p) in ui.iter_mut().zip(&self.phi[c * ni..(c + 1) * ni]) {
+                    *a += p * x;
+                }
+            }
+        }
+        for (&d, v) in self.interior.iter().zip(ui) {
+            u[d] = v;
+        }
+        Ok(u)
+    }
+}

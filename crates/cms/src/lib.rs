@@ -1,0 +1,47 @@
+//! # cms — Craig–Bampton component mode synthesis for flexdrive
+//!
+//! Condenses flexible components (carrier, ring gear, shafts) to a few
+//! hundred coordinates while keeping the gear, bearing and torque nodes
+//! physical (physics.md §7; Craig & Bampton, AIAA J. 6(7):1313, 1968).
+//!
+//! * [`craig_bampton`]: reduction of a sparse component `(K, M, boundary
+//!   DOFs)` — static constraint modes from one sparse Cholesky of `K_ii`
+//!   with a block right-hand side, fixed-interface modes from fe-core's
+//!   modal solver by count or cut-off, reduced matrices, recovery; Guyan as
+//!   the zero-mode case. Implements fe-core's [`fe_core::Substructure`].
+//! * [`mpc`]: RBE2 (rigid spider) and RBE3 (interpolation link) from one
+//!   6-DOF reference node to a set of component nodes, applied by
+//!   transformation so the reference node becomes a coordinate.
+//! * [`system`]: assembly of reduced substructures, beams and point elements
+//!   into one reduced system with a DOF map; parallel reduction.
+//! * [`io`]: a versioned, checksummed binary file format for reduced
+//!   components.
+//! * [`verify`]: full-versus-reduced checks (frequencies, static, recovery).
+//! * [`synthetic`]: a 3-D frame lattice used by tests, validation and the
+//!   benchmark (cms depends on fe-core only).
+//!
+//! Non-goals: nonlinear or geometric-stiffness reduction, free-interface
+//! (Rubin/MacNeal) methods, residual flexibility, automatic interface
+//! detection.
+//!
+//! Units: SI (m, kg, s, N, rad).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod craig_bampton;
+pub mod error;
+pub mod io;
+pub mod mpc;
+pub mod sparse_ops;
+pub mod synthetic;
+pub mod system;
+pub mod validation;
+pub mod verify;
+
+pub use craig_bampton::{CbOptions, CraigBampton, ModeSelection, ReductionStats};
+pub use error::{CmsError, Result};
+pub use io::{ComponentMeta, load, save};
+pub use mpc::{ConstrainedComponent, Mpc, Rbe2, Rbe3};
+pub use system::{Part, ReducedSystem, ReductionJob, reduce_all};

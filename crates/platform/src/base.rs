@@ -65,6 +65,8 @@ pub struct BaseExcitation {
     mr: Vec<Vec<f64>>,
     /// `M v_ij` for the centripetal term, index 3 i + j, when built from nodes.
     centripetal_basis: Option<Vec<Vec<f64>>>,
+    /// The influence vectors `r_j` themselves, when built from nodes.
+    influence: Option<Vec<Vec<f64>>>,
     centripetal: bool,
     gravity: Option<Gravity>,
     motion: PlatformMotion,
@@ -188,6 +190,7 @@ impl BaseExcitation {
             n,
             mr: r.iter().map(apply).collect(),
             centripetal_basis: Some(v.iter().map(apply).collect()),
+            influence: Some(r),
             centripetal: false,
             gravity: None,
             motion,
@@ -214,6 +217,7 @@ impl BaseExcitation {
             n,
             mr,
             centripetal_basis: None,
+            influence: None,
             centripetal: false,
             gravity: None,
             motion,
@@ -254,6 +258,28 @@ impl BaseExcitation {
     /// `M r_j` (N per m/s² or N·m per rad/s²), j in model order.
     pub fn mass_influence(&self) -> &[Vec<f64>] {
         &self.mr
+    }
+
+    /// Rigid-body displacement `R g(t)` of the free DOFs (m, rad; small
+    /// angles): add it to the relative solution `u` to report absolute
+    /// motion (physics.md §4.2; the paper's Table 4 y column is absolute).
+    /// Needs node positions (built with [`BaseExcitation::new`]).
+    pub fn rigid_displacement(&self, t: f64) -> Result<Vec<f64>> {
+        let r = self.influence.as_ref().ok_or_else(|| {
+            PlatformError::Model(
+                "rigid displacement needs node positions (build with BaseExcitation::new)".into(),
+            )
+        })?;
+        let g = self.motion.state(t)?.displacement;
+        let mut out = vec![0.0; self.n];
+        for j in 0..6 {
+            if g[j] != 0.0 {
+                for (o, x) in out.iter_mut().zip(&r[j]) {
+                    *o += g[j] * x;
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// Rigid-body acceleration `[a; α]` (m/s², rad/s²) of a point at
@@ -429,6 +455,24 @@ mod tests {
         assert!((f[7] - 100.0 * 2.0 * alpha).abs() < 1e-9);
         let acc = b.point_acceleration(&s, [0.0, 80.0, 2.0]);
         assert!((acc[2] - 80.0 * alpha).abs() < 1e-12 && (acc[1] + 2.0 * alpha).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rigid_displacement_under_heave_and_pitch() {
+        let (m, map, pos) = lumped(100.0, 3.0);
+        let heave = PlatformMotion::harmonic(Harmonic::heave(0.3, 0.1));
+        let b = BaseExcitation::new(&m, &map, &pos, [0.0, -80.0, 0.0], heave).unwrap();
+        let u = b.rigid_displacement(0.0).unwrap();
+        assert!((u[1] - 0.3).abs() < 1e-15 && (u[7] - 0.3).abs() < 1e-15);
+        let pitch = PlatformMotion::harmonic(Harmonic::pitch_deg(2.0, 0.1));
+        let b = BaseExcitation::new(&m, &map, &pos, [0.0, -80.0, 0.0], pitch).unwrap();
+        let u = b.rigid_displacement(0.0).unwrap();
+        let th = 2f64.to_radians();
+        // ϑ × ρ with ρ = (0, 80, 0): (0, 0, 80ϑ); rotation DOF = ϑ
+        assert!((u[2] - 80.0 * th).abs() < 1e-12 && (u[3] - th).abs() < 1e-15);
+        let cms = BaseExcitation::from_mass_influence(vec![vec![0.0]; 6], PlatformMotion::none())
+            .unwrap();
+        assert!(cms.rigid_displacement(0.0).is_err());
     }
 
     #[test]

@@ -402,3 +402,53 @@ fn mathieu_instability_tongue() {
         );
     }
 }
+
+/// With time-varying K the stiffness is evaluated at t_{n+1−α_f} (generalized
+/// mid-point, see `scheme.rs`); the schemes must stay second order. No
+/// closed form for the Mathieu equation, so the order comes from three
+/// runs, p = log2(|x(Δt) − x(Δt/2)| / |x(Δt/2) − x(Δt/4)|), at four
+/// successive refinements; 2 ± 0.1 as for constant K.
+#[test]
+fn second_order_with_time_varying_stiffness() {
+    let omega: f64 = 2.0 * std::f64::consts::PI;
+    let final_x = |scheme: Scheme, dt: f64| -> f64 {
+        let base = newmark::DiagonalBase::new(vec![omega * omega], vec![0.3]).unwrap();
+        let mut sys = newmark::LowRankSystem::new(
+            base,
+            vec![newmark::RankOneTerm::dense(vec![1.0]).unwrap()],
+            Box::new(move |t, k| k[0] = 0.3 * omega * omega * (1.7 * omega * t).cos()),
+            Box::new(move |t, f| f[0] = (0.9 * omega * t).sin()),
+        )
+        .unwrap();
+        let mut integ = NewmarkIntegrator::new(scheme).unwrap();
+        let opts = RunOptions {
+            dt,
+            n_steps: (2.2 / dt).round() as usize,
+            decimation: 1_000_000,
+            ..Default::default()
+        };
+        let init = InitialState {
+            t: 0.0,
+            u: vec![0.1],
+            v: vec![0.0],
+            a: None,
+        };
+        simulate(&mut sys, &mut integ, &init, &opts, &mut [])
+            .unwrap()
+            .final_state
+            .u[0]
+    };
+    for scheme in [
+        Scheme::AverageAcceleration,
+        Scheme::Hht { alpha: -0.1 },
+        Scheme::GeneralizedAlpha { rho_inf: 0.6 },
+    ] {
+        let x: Vec<f64> = (0..6)
+            .map(|h| final_x(scheme, 0.02 / 2f64.powi(h)))
+            .collect();
+        for w in x.windows(3) {
+            let p = ((w[0] - w[1]).abs() / (w[1] - w[2]).abs()).log2();
+            assert!((p - 2.0).abs() < 0.1, "{scheme:?}: order {p}, values {x:?}");
+        }
+    }
+}

@@ -11,8 +11,8 @@
 //!   as harmonic disturbances (in the full model `drivetrain` feeds
 //!   `platform::RelativeWind` into the same `with_disturbance` hook).
 //!
-//! `cargo run --release -p wind-loads --example paper_figures -- [out_dir]`
-//! (default `out/figures`).
+//! `cargo run --release -p wind-loads --example paper_figures -- [out_dir] [svg|png]`
+//! (defaults `out/figures`, `svg`).
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -31,6 +31,7 @@ fn times(t_end: f64, dt: f64) -> Vec<f64> {
 /// Write `<dir>/<stem>.csv` (time + columns) and `<dir>/<stem>.svg`.
 fn emit(
     dir: &Path,
+    ext: &str,
     stem: &str,
     title: &str,
     y_label: &str,
@@ -51,8 +52,8 @@ fn emit(
     for (name, y) in cols {
         plot = plot.series(name, t.iter().copied().zip(y.iter().copied()).collect());
     }
-    plot.write(&dir.join(format!("{stem}.svg")))?;
-    println!("wrote {}/{stem}.csv and .svg", dir.display());
+    plot.write(&dir.join(format!("{stem}.{ext}")))?;
+    println!("wrote {}/{stem}.csv and .{ext}", dir.display());
     Ok(())
 }
 
@@ -61,6 +62,11 @@ fn main() -> AnyResult<()> {
         .nth(1)
         .unwrap_or_else(|| "out/figures".into())
         .into();
+    let ext = std::env::args().nth(2).unwrap_or_else(|| "svg".into());
+    if ext != "svg" && ext != "png" {
+        return Err(format!("plot format must be svg or png, not {ext:?}").into());
+    }
+    let ext = ext.as_str();
     std::fs::create_dir_all(&dir)?;
     let turbine = Turbine::paper_1p5mw();
     let v0 = turbine.rated_wind_m_s;
@@ -72,6 +78,7 @@ fn main() -> AnyResult<()> {
     let v: Vec<f64> = t.iter().map(|&x| wind.value(x)).collect();
     emit(
         &dir,
+        ext,
         "fig11a_wind_turbulence",
         "Fig. 11a: wind speed under WT",
         "v (m/s)",
@@ -81,6 +88,7 @@ fn main() -> AnyResult<()> {
     let wt = AeroTorque::new(turbine.clone())?.with_wind(turb()?);
     emit(
         &dir,
+        ext,
         "fig11b_torque_wt",
         "Fig. 11b: torque under WT",
         "T (N m)",
@@ -93,6 +101,7 @@ fn main() -> AnyResult<()> {
         .with_shadow(true);
     emit(
         &dir,
+        ext,
         "fig11d_torque_all",
         "Fig. 11d: torque under WT, TS and WS",
         "T (N m)",
@@ -109,6 +118,7 @@ fn main() -> AnyResult<()> {
     let wsts = base()?.with_shear(true).with_shadow(true);
     emit(
         &dir,
+        ext,
         "fig11c_torque_ws_ts",
         "Fig. 11c: torque under uniform wind, WS, TS, WS+TS",
         "T (N m)",
@@ -139,6 +149,7 @@ fn main() -> AnyResult<()> {
     let tsu = base()?.with_disturbance(surge);
     emit(
         &dir,
+        ext,
         "fig14_torque_platform",
         "Fig. 14: torque under platform pitch and surge",
         "T (N m)",

@@ -25,7 +25,8 @@ const MAX_LINE: usize = 120;
 /// Put a mesh in the form the reader produces: names upper case, each
 /// element block's `ELSET` also present in `element_sets`, sets sorted
 /// without repeats, one boundary condition per node (first occurrence
-/// order) with sorted DOFs.
+/// order) with sorted DOFs and at least one DOF, each material's `name`
+/// equal to its (upper-case) map key.
 pub fn canonicalize(mesh: &mut Mesh) {
     for b in &mut mesh.blocks {
         if let Some(e) = &mut b.elset {
@@ -58,8 +59,10 @@ pub fn canonicalize(mesh: &mut Mesh) {
     }
     let mats = std::mem::take(&mut mesh.materials);
     for (k, mut m) in mats {
-        m.name = m.name.to_ascii_uppercase();
-        mesh.materials.insert(k.to_ascii_uppercase(), m);
+        // The map key is authoritative (sections refer to it).
+        let key = k.to_ascii_uppercase();
+        m.name = key.clone();
+        mesh.materials.insert(key, m);
     }
     for s in &mut mesh.sections {
         match s {
@@ -92,16 +95,17 @@ pub fn canonicalize(mesh: &mut Mesh) {
         bc.dofs.sort();
         bc.dofs.dedup();
     }
+    // A condition without DOFs constrains nothing and is not written.
+    merged.retain(|bc| !bc.dofs.is_empty());
     mesh.boundary = merged;
 }
 
 /// Clear every [`SourceLoc`] of a mesh (for comparing meshes read from
-/// different files).
+/// different files); each block gets one default location per element.
 pub fn strip_locations(mesh: &mut Mesh) {
     for b in &mut mesh.blocks {
-        for l in &mut b.lines {
-            *l = SourceLoc::default();
-        }
+        b.lines.clear();
+        b.lines.resize(b.ids.len(), SourceLoc::default());
     }
     for m in mesh.materials.values_mut() {
         m.loc = SourceLoc::default();
@@ -272,9 +276,10 @@ pub fn inp_string(mesh: &Mesh) -> Result<String, InpError> {
         let _ = writeln!(out, "*ELSET, ELSET={name}");
         lines_of(&mut out, &items, 16, false);
     }
-    for m in mesh.materials.values() {
-        check_name("material", &m.name)?;
-        let _ = writeln!(out, "*MATERIAL, NAME={}", m.name);
+    for (name, m) in &mesh.materials {
+        // The map key is the name sections refer to.
+        check_name("material", name)?;
+        let _ = writeln!(out, "*MATERIAL, NAME={name}");
         let _ = writeln!(
             out,
             "*ELASTIC\n{}, {}",

@@ -149,7 +149,7 @@ fn generated_mesh() -> Mesh {
         elset: Some("shaft".into()),
         ids: vec![7, 3],
         connectivity: vec![vec![ids[0], ids[1]], vec![ids[2], ids[3]]],
-        lines: vec![SourceLoc::default(); 2],
+        lines: Vec::new(),
     });
     m.blocks.push(ElementBlock {
         kind: ElementType::B32,
@@ -225,7 +225,8 @@ fn generated_mesh_round_trips_to_its_canonical_form() {
 #[test]
 fn writer_rejects_unwritable_meshes() {
     let mut m = generated_mesh();
-    m.materials.get_mut("steel").unwrap().name = "bad name".into();
+    let steel = m.materials.remove("steel").unwrap();
+    m.materials.insert("bad name".into(), steel);
     let e = inp_string(&m).unwrap_err().to_string();
     assert!(e.contains("material name \"bad name\""), "{e}");
     let mut m = generated_mesh();

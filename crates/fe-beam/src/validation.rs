@@ -212,3 +212,63 @@ fn convergence_case(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     }
     Ok(out)
 }
+
+/// A clamped 3-D space frame for benchmarks: an `n × n` grid of steel
+/// columns (4 m spacing, 3 m storeys, 0.3 × 0.4 m rectangular sections) over
+/// `levels` storeys, beams along x and y at every floor, base nodes
+/// clamped. `n = 30, levels = 10` gives 54,000 free DOFs.
+pub fn frame(n: usize, levels: usize) -> Result<(DofMap, Vec<TimoshenkoBeam>), String> {
+    let id = |i: usize, j: usize, l: usize| (l * n + j) * n + i;
+    let mut coords = vec![[0.0; 3]; n * n * (levels + 1)];
+    for l in 0..=levels {
+        for j in 0..n {
+            for i in 0..n {
+                coords[id(i, j, l)] = [i as f64 * 4.0, j as f64 * 4.0, l as f64 * 3.0];
+            }
+        }
+    }
+    let mat = BeamMaterial::steel();
+    let sec = BeamSection::rectangle(0.3, 0.4, mat.poisson).map_err(|e| e.to_string())?;
+    let mut beams = Vec::new();
+    let mut push = |a: usize, b: usize| -> Result<(), String> {
+        let e = TimoshenkoBeam::new(
+            beams.len() as u64 + 1,
+            [a, b],
+            coords[a],
+            coords[b],
+            sec,
+            mat,
+            None,
+        )
+        .map_err(|e| e.to_string())?;
+        beams.push(e);
+        Ok(())
+    };
+    for l in 0..levels {
+        for j in 0..n {
+            for i in 0..n {
+                push(id(i, j, l), id(i, j, l + 1))?;
+            }
+        }
+    }
+    for l in 1..=levels {
+        for j in 0..n {
+            for i in 0..n {
+                if i + 1 < n {
+                    push(id(i, j, l), id(i + 1, j, l))?;
+                }
+                if j + 1 < n {
+                    push(id(i, j, l), id(i, j + 1, l))?;
+                }
+            }
+        }
+    }
+    let mut dofs = DofMap::new(coords.len());
+    for j in 0..n {
+        for i in 0..n {
+            dofs.fix_node(id(i, j, 0)).map_err(|e| e.to_string())?;
+        }
+    }
+    dofs.renumber();
+    Ok((dofs, beams))
+}

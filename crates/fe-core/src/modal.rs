@@ -31,7 +31,8 @@
 //! with `m` the basis size (about `2·modes`). Memory: `3 · n · m` floats for
 //! the basis, `M·`basis and `Op·`basis, plus the factor.
 
-use faer::{Mat, Side};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 use crate::error::{CoreError, Result};
 use crate::linalg::{SparseCholesky, sturm_count};
@@ -373,16 +374,83 @@ impl SplitMix {
     }
 }
 
+/// Column blocks stored contiguously (column-major `n × cols`), so that
+/// projections and restarts are BLAS-2/3 products (faer `matmul`).
+struct Cols {
+    n: usize,
+    data: Vec<f64>,
+}
+
+impl Cols {
+    fn new(n: usize, cap: usize) -> Self {
+        Cols {
+            n,
+            data: Vec::with_capacity(n * cap),
+        }
+    }
+    fn len(&self) -> usize {
+        self.data.len() / self.n.max(1)
+    }
+    fn col(&self, j: usize) -> &[f64] {
+        &self.data[j * self.n..(j + 1) * self.n]
+    }
+    fn push(&mut self, x: &[f64]) {
+        self.data.extend_from_slice(x);
+    }
+    fn mat(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.data, self.n, self.len())
+    }
+    /// `c = selfᵀ x`
+    fn t_mul(&self, x: &[f64]) -> Vec<f64> {
+        let mut c = vec![0.0; self.len()];
+        if !c.is_empty() {
+            let xm = MatRef::from_column_major_slice(x, self.n, 1);
+            let cm = MatMut::from_column_major_slice_mut(&mut c, self.len(), 1);
+            matmul(
+                cm,
+                Accum::Replace,
+                self.mat().transpose(),
+                xm,
+                1.0,
+                Par::Seq,
+            );
+        }
+        c
+    }
+    /// `x −= self · c`
+    fn sub_mul(&self, c: &[f64], x: &mut [f64]) {
+        if c.is_empty() {
+            return;
+        }
+        let cm = MatRef::from_column_major_slice(c, self.len(), 1);
+        let xm = MatMut::from_column_major_slice_mut(x, self.n, 1);
+        matmul(xm, Accum::Add, self.mat(), cm, -1.0, Par::Seq);
+    }
+    /// `self · Y` as a new block (Y is `len × k`).
+    fn times(&self, y: MatRef<'_, f64>) -> Cols {
+        let k = y.ncols();
+        let mut out = vec![0.0; self.n * k];
+        if k > 0 && self.len() > 0 {
+            let om = MatMut::from_column_major_slice_mut(&mut out, self.n, k);
+            matmul(om, Accum::Replace, self.mat(), y, 1.0, Par::Seq);
+        }
+        Cols {
+            n: self.n,
+            data: out,
+        }
+    }
+}
+
 /// The Lanczos state: basis V (M-orthonormal), MV and W = Op V.
 struct Basis {
-    v: Vec<Vec<f64>>,
-    mv: Vec<Vec<f64>>,
-    w: Vec<Vec<f64>>,
+    v: Cols,
+    mv: Cols,
+    w: Cols,
 }
 
 struct Locked {
-    x: Vec<Vec<f64>>,
-    mx: Vec<Vec<f64>>,
+    x: Cols,
+    mx: Cols,
     theta: Vec<f64>,
 }
 
@@ -409,14 +477,10 @@ impl Op<'_> {
 /// Returns the M-norm of the result and its M-product.
 fn orthogonalize(x: &mut [f64], m: &CscMatrix, locked: &Locked, basis: &Basis) -> (f64, Vec<f64>) {
     for _ in 0..2 {
-        let cl: Vec<f64> = locked.mx.iter().map(|mx| dot(mx, x)).collect();
-        for (c, xv) in cl.iter().zip(&locked.x) {
-            axpy(-c, xv, x);
-        }
-        let cb: Vec<f64> = basis.mv.iter().map(|mv| dot(mv, x)).collect();
-        for (c, v) in cb.iter().zip(&basis.v) {
-            axpy(-c, v, x);
-        }
+        let cl = locked.mx.t_mul(x);
+        locked.x.sub_mul(&cl, x);
+        let cb = basis.mv.t_mul(x);
+        basis.v.sub_mul(&cb, x);
     }
     let mut mx = vec![0.0; x.len()];
     m.matvec(x, &mut mx);
@@ -461,15 +525,16 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
     };
     let mut rng = SplitMix(opts.seed);
     let mut locked = Locked {
-        x: Vec::new(),
-        mx: Vec::new(),
+        x: Cols::new(n, target + 8),
+        mx: Cols::new(n, target + 8),
         theta: Vec::new(),
     };
-    let mut basis = Basis {
-        v: Vec::new(),
-        mv: Vec::new(),
-        w: Vec::new(),
+    let new_basis = || Basis {
+        v: Cols::new(n, ncv),
+        mv: Cols::new(n, ncv),
+        w: Cols::new(n, ncv),
     };
+    let mut basis = new_basis();
     // projected matrix T = Vᵀ M W, square, row-major
     let mut t: Vec<Vec<f64>> = Vec::new();
     // candidates to expand with before the block-Krylov continuation
@@ -482,12 +547,12 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
     loop {
         // --- expand the basis (block Krylov of block size p, with full
         // re-orthogonalisation) up to ncv vectors
-        let cap = ncv.min(n - locked.x.len());
+        let cap = ncv.min(n - locked.theta.len());
         while basis.v.len() < cap {
             let j = basis.v.len();
             let mut x = match pending.pop() {
                 Some(x) => x,
-                None if j >= p => basis.w[j - p].clone(),
+                None if j >= p => basis.w.col(j - p).to_vec(),
                 None => random_vector(&mut rng, n),
             };
             let before = norm_m(&x, m).max(f64::MIN_POSITIVE);
@@ -505,15 +570,15 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 *mi /= nrm;
             }
             let (_, w) = op.apply(&x)?;
-            let mut col: Vec<f64> = basis.mv.iter().map(|mv| dot(mv, &w)).collect();
+            let mut col = basis.mv.t_mul(&w);
             col.push(dot(&mx, &w));
             for (i, row) in t.iter_mut().enumerate() {
                 row.push(col[i]);
             }
             t.push(col);
-            basis.v.push(x);
-            basis.mv.push(mx);
-            basis.w.push(w);
+            basis.v.push(&x);
+            basis.mv.push(&mx);
+            basis.w.push(&w);
         }
         let mb = basis.v.len();
         if mb == 0 {
@@ -530,54 +595,55 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             })?;
         let s = evd.S().column_vector();
         let u = evd.U();
-        let combine = |idx: usize, src: &[Vec<f64>]| -> Vec<f64> {
-            let mut out = vec![0.0; n];
-            for (i, col) in src.iter().enumerate() {
-                let c = u[(i, idx)];
-                if c != 0.0 {
-                    axpy(c, col, &mut out);
-                }
-            }
-            out
-        };
-        let still_wanted = target.saturating_sub(locked.x.len());
+        let still_wanted = target.saturating_sub(locked.theta.len());
         let n_keep = (still_wanted + (mb.saturating_sub(still_wanted)) / 2).clamp(1, mb.max(1));
-        let mut kept: Vec<(f64, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+        // candidates: descending θ (lowest λ first), positive θ only
+        let cand: Vec<usize> = (0..mb)
+            .rev()
+            .filter(|&i| s[i] > 0.0)
+            .take(n_keep + p)
+            .collect();
+        let y = Mat::<f64>::from_fn(mb, cand.len(), |i, c| u[(i, cand[c])]);
+        // Ritz vectors, their M-products and Op-images in three BLAS-3 products
+        let uu = basis.v.times(y.as_ref());
+        let mu = basis.mv.times(y.as_ref());
+        let wu = basis.w.times(y.as_ref());
+        let mut kept: Vec<usize> = Vec::new();
         let mut residual_dirs: Vec<Vec<f64>> = Vec::new();
+        let mut unconverged_seen = 0usize;
         worst_residual = 0.0;
-        // descending θ (lowest λ first)
-        for (rank, idx) in (0..mb).rev().enumerate() {
-            if kept.len() >= n_keep {
-                break;
-            }
+        let mut r = vec![0.0; n];
+        for (c, &idx) in cand.iter().enumerate() {
             let theta = s[idx];
-            if !(theta > 0.0) {
-                continue;
-            }
-            let uvec = combine(idx, &basis.v);
-            let wvec = combine(idx, &basis.w);
-            let r: Vec<f64> = wvec.iter().zip(&uvec).map(|(w, u)| w - theta * u).collect();
-            let rel = norm_m(&r, m) / theta;
-            if rank < still_wanted {
-                worst_residual = worst_residual.max(rel);
-            }
-            if rel <= opts.tol && rank < still_wanted + p {
-                let mut mu = vec![0.0; n];
-                m.matvec(&uvec, &mut mu);
-                locked.x.push(uvec);
-                locked.mx.push(mu);
-                locked.theta.push(theta);
-            } else {
-                if residual_dirs.len() < p {
-                    residual_dirs.push(r);
+            let lockable = c < still_wanted + p && unconverged_seen <= p;
+            let mut converged = false;
+            if lockable || residual_dirs.len() < p {
+                for ((ri, wi), ui) in r.iter_mut().zip(wu.col(c)).zip(uu.col(c)) {
+                    *ri = wi - theta * ui;
                 }
-                let muvec = combine(idx, &basis.mv);
-                kept.push((theta, uvec, muvec, wvec));
+                let rel = norm_m(&r, m) / theta;
+                if c < still_wanted {
+                    worst_residual = worst_residual.max(rel);
+                }
+                converged = lockable && rel <= opts.tol;
+                if !converged {
+                    unconverged_seen += 1;
+                    if residual_dirs.len() < p {
+                        residual_dirs.push(r.clone());
+                    }
+                }
+            }
+            if converged {
+                locked.x.push(uu.col(c));
+                locked.mx.push(mu.col(c));
+                locked.theta.push(theta);
+            } else if kept.len() < n_keep {
+                kept.push(c);
             }
         }
 
         let mut extra_random = 0usize;
-        if locked.x.len() >= target {
+        if locked.theta.len() >= target {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
             lams.sort_by(f64::total_cmp);
             if !opts.sturm_check {
@@ -606,8 +672,8 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                     bound_hz: bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
                 });
             }
-            // modes are missing (repeated eigenvalues whose second copy the
-            // Krylov space lacks): widen the search with random vectors
+            // modes are missing (repeated eigenvalues whose further copies
+            // the block Krylov space lacks): widen the search with random vectors
             extra_random = (count - ours).min(8);
         }
         if restarts >= opts.max_restarts {
@@ -616,7 +682,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 iterations: restarts,
                 detail: format!(
                     "{} of {} wanted pairs converged; worst relative residual {:.3e} (tol {:.1e})",
-                    locked.x.len().min(nev),
+                    locked.theta.len().min(nev),
                     nev,
                     worst_residual,
                     opts.tol
@@ -626,19 +692,19 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         // --- thick restart: keep the best unconverged Ritz vectors; the
         // block residual directions continue the Krylov sequence
         restarts += 1;
-        basis = Basis {
-            v: Vec::with_capacity(ncv),
-            mv: Vec::with_capacity(ncv),
-            w: Vec::with_capacity(ncv),
-        };
-        for (_, uv, muv, wv) in kept {
-            basis.v.push(uv);
-            basis.mv.push(muv);
-            basis.w.push(wv);
+        basis = new_basis();
+        for &c in &kept {
+            basis.v.push(uu.col(c));
+            basis.mv.push(mu.col(c));
+            basis.w.push(wu.col(c));
         }
         let kb = basis.v.len();
         t = (0..kb)
-            .map(|i| (0..kb).map(|j| dot(&basis.mv[i], &basis.w[j])).collect())
+            .map(|i| {
+                (0..kb)
+                    .map(|j| dot(basis.mv.col(i), basis.w.col(j)))
+                    .collect()
+            })
             .collect();
         pending.clear();
         for _ in 0..extra_random {
@@ -647,26 +713,26 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         // pop order: residuals first (best Ritz vector's first), then randoms
         residual_dirs.reverse();
         pending.extend(residual_dirs);
-        if locked.x.len() >= n {
+        if locked.theta.len() >= n {
             break;
         }
     }
 
-    if locked.x.len() < nev {
+    if locked.theta.len() < nev {
         return Err(CoreError::NotConverged {
             method: "thick-restart Lanczos",
             iterations: restarts,
             detail: format!(
                 "{} of {nev} wanted pairs converged; worst relative residual {worst_residual:.3e}",
-                locked.x.len()
+                locked.theta.len()
             ),
         });
     }
     let mut pairs: Vec<(f64, Vec<f64>)> = locked
         .theta
         .iter()
-        .zip(locked.x)
-        .map(|(th, x)| (sigma + 1.0 / th, x))
+        .enumerate()
+        .map(|(i, th)| (sigma + 1.0 / th, locked.x.col(i).to_vec()))
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
     pairs.truncate(nev);

@@ -350,11 +350,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     t
 }
 
-#[inline]
-fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += alpha * xi;
-    }
 }
 
 fn norm(a: &[f64]) -> f64 {

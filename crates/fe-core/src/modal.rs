@@ -350,8 +350,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     t
 }
 
-}
-
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }

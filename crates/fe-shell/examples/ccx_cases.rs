@@ -17,6 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "clamped-rim",
         "free-ring",
         "clamped-annulus",
+        "holed-annulus",
     ] {
         let (mesh, fixed, modes) = fe_shell::validation::ccx_model(name)?;
         let dir = root.join(format!("fe-shell-ccx-{name}")).join("ccx");

@@ -8,6 +8,7 @@ fn main() {
         "clamped-rim",
         "free-ring",
         "clamped-annulus",
+        "holed-annulus",
     ] {
         let dir = root.join(format!("fe-shell-ccx-{name}"));
         match fe_shell::validation::run("fe-shell/ccx", &dir) {

@@ -448,6 +448,28 @@ pub fn ccx_model(name: &str) -> Result<(Mesh, Vec<&'static str>, usize)> {
             };
             Ok((generators::annulus(&spec, &p)?, vec!["CLAMPED"], 12))
         }
+        // carrier-type plate: the annulus above with 5 pin holes (r = 0.05 m
+        // on a 0.325 m pitch circle), clamped at the bore
+        "holed-annulus" => {
+            let p = ShellProps {
+                thickness: 0.015,
+                ..steel
+            };
+            let spec = AnnulusSpec {
+                inner_radius: 0.15,
+                outer_radius: 0.5,
+                z: 0.0,
+                n_circ: 40,
+                n_radial: 8,
+                holes: Some(generators::HolePattern {
+                    count: 5,
+                    pitch_radius: 0.325,
+                    radius: 0.05,
+                    n_ring: 4,
+                }),
+            };
+            Ok((generators::annulus(&spec, &p)?, vec!["CLAMPED"], 12))
+        }
         other => Err(ShellError::Validation(format!("unknown ccx model {other}"))),
     }
 }

@@ -3,7 +3,7 @@
 //! free meshes, drilling insensitivity and bad input.
 
 use fe_core::test_support as ts;
-use fe_core::{Dof, DofMap, Element};
+use fe_core::{DofMap, Element};
 use fe_shell::generators::{self, AnnulusSpec, CarrierSpec, HolePattern, ShellProps};
 use fe_shell::model::{assemble, element_matrices};
 use fe_shell::*;
@@ -539,7 +539,6 @@ fn generators_area_sets_and_orientation() {
     }
     let pre = element_matrices(&els, 2);
     assert_eq!(pre.len(), els.len());
-    let _ = Dof::Ux;
 }
 
 proptest! {
@@ -566,5 +565,84 @@ proptest! {
         // membrane t, so the zero threshold is 1e-12·λmax here
         let r = ts::check_zero_energy_modes(&e, 6, 1e-12);
         prop_assert!(r.is_ok(), "{:?}", r);
+    }
+}
+
+#[test]
+fn per_node_thickness() {
+    let x = flat(1.0, ShellOptions::default()).coords().to_owned();
+    let mk = |t: Thickness| {
+        ShellElement::new(
+            [0, 1, 2, 3, 4, 5, 6, 7],
+            x,
+            [[0.0, 0.0, 1.0]; 8],
+            t,
+            ShellMaterial::default(),
+            ShellOptions::default(),
+        )
+        .unwrap()
+    };
+    // equal per-node values reproduce the constant-thickness element exactly
+    let a = mk(Thickness::Constant(0.03));
+    let b = mk(Thickness::PerNode([0.03; 8]));
+    assert_eq!(a.stiffness_matrix(), b.stiffness_matrix());
+    assert_eq!(a.mass_matrix(), b.mass_matrix());
+    // a thickness linear in x: t = 0.02 + 0.02 x; mass = ρ ∫ t dA, which the
+    // 3×3 rule integrates exactly (t·det J is polynomial of degree ≤ 3 per direction)
+    let mut tn = [0.0; 8];
+    for k in 0..8 {
+        tn[k] = 0.02 + 0.02 * x[k][0];
+    }
+    let e = mk(Thickness::PerNode(tn));
+    let (gp, wp) = fe_shell::shape::gauss(3);
+    let mut want = 0.0;
+    for (i, &r) in gp.iter().enumerate() {
+        for (j, &s) in gp.iter().enumerate() {
+            let (n, nr, ns) = fe_shell::shape::shape(r, s);
+            let (mut xr, mut xs, mut xp) = ([0.0; 2], [0.0; 2], 0.0);
+            for k in 0..8 {
+                for d in 0..2 {
+                    xr[d] += nr[k] * x[k][d];
+                    xs[d] += ns[k] * x[k][d];
+                }
+                xp += n[k] * x[k][0];
+            }
+            want += wp[i] * wp[j] * (xr[0] * xs[1] - xr[1] * xs[0]) * (0.02 + 0.02 * xp);
+        }
+    }
+    want *= 7850.0;
+    assert!((e.total_mass() - want).abs() < 1e-12 * want);
+    ts::check_total_mass(&e, e.coords(), want, 1e-12).unwrap();
+    ts::check_zero_energy_modes(&e, 6, 1e-10).unwrap();
+}
+
+#[test]
+fn ccx_parser_reads_the_stored_reference_tables() {
+    // each case's ccx/model.dat, parsed, equals its ccx_frequencies.toml
+    // (written with 7 significant digits)
+    let root = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../validation/cases"
+    ));
+    for name in [
+        "cantilever-plate",
+        "clamped-rim",
+        "free-ring",
+        "clamped-annulus",
+        "holed-annulus",
+    ] {
+        let dir = root.join(format!("fe-shell-ccx-{name}"));
+        let Ok(dat) = std::fs::read_to_string(dir.join("ccx/model.dat")) else {
+            continue;
+        };
+        let parsed = fe_shell::ccx::parse_dat_frequencies(&dat);
+        let stored = fe_shell::validation::read_ccx_frequencies(&dir).unwrap();
+        assert_eq!(parsed.len(), stored.len(), "{name}");
+        for (a, b) in parsed.iter().zip(&stored) {
+            assert!(
+                (a - b).abs() <= 1e-6 * a.abs().max(1e-3),
+                "{name}: {a} vs {b}"
+            );
+        }
     }
 }

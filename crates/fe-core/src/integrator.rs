@@ -39,7 +39,9 @@ pub trait SecondOrderSystem {
     /// where the integrator supplies the coefficients and the predictors.
     ///
     /// With `coeffs = ImplicitCoefficients::MASS_ONLY` this is the consistent
-    /// initial acceleration `M a = F(t) − C v − K(t) u`.
+    /// initial acceleration `M a = F(t) − C v − K(t) u`; with `(0, 0, 1)` and
+    /// zero predictors it is the static solve `K(t) x = F(t)`. Systems may
+    /// cache a factorization keyed on `coeffs` (and on `t` when K varies).
     fn implicit_solve(
         &mut self,
         t: f64,

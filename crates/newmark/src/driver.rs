@@ -140,6 +140,44 @@ impl InitialState {
     }
 }
 
+/// Static equilibrium `K(t) u = F(t)` at time `t` (s) as an initial state
+/// (`v = 0`, consistent `a` computed by [`simulate`], ≈ 0): starting from it
+/// avoids the start-up transient of a suddenly applied mean load
+/// (physics.md §8.1). Uses the system's implicit solve with coefficients
+/// `(c_m, c_c, c_k) = (0, 0, 1)` and zero predictors, so `K(t)` must be
+/// non-singular (no rigid-body modes) and `F(t)` should be the mean load.
+pub fn static_equilibrium(system: &mut dyn SecondOrderSystem, t: f64) -> Result<InitialState> {
+    let n = system.n();
+    let zero = vec![0.0; n];
+    let mut u = vec![0.0; n];
+    let co = fe_core::integrator::ImplicitCoefficients {
+        c_m: 0.0,
+        c_c: 0.0,
+        c_k: 1.0,
+    };
+    system
+        .implicit_solve(t, co, &zero, &zero, &mut u)
+        .map_err(|e| NewmarkError::Step {
+            step: 0,
+            time: t,
+            source: e,
+        })?;
+    if let Some(dof) = crate::util::first_non_finite(&u) {
+        return Err(NewmarkError::NonFinite {
+            quantity: "displacement",
+            dof,
+            step: 0,
+            time: t,
+        });
+    }
+    Ok(InitialState {
+        t,
+        u,
+        v: zero,
+        a: None,
+    })
+}
+
 impl From<State> for InitialState {
     fn from(s: State) -> Self {
         InitialState {
@@ -373,5 +411,40 @@ mod tests {
         assert_eq!(r.steps, 25);
         // consistent initial acceleration a₀ = −λ u₀
         assert_eq!(r.states[0].a, vec![-4.0, -4.5]);
+    }
+
+    #[test]
+    fn static_start_stays_at_rest() {
+        let base = DiagonalBase::new(vec![4.0, 9.0], vec![0.1, 0.1]).unwrap();
+        let mut sys = LowRankSystem::new(
+            base,
+            vec![crate::RankOneTerm::dense(vec![1.0, 1.0]).unwrap()],
+            Box::new(|_t, k| k[0] = 2.0),
+            Box::new(|_t, f| {
+                f[0] = 3.0;
+                f[1] = -1.0
+            }),
+        )
+        .unwrap();
+        let init = static_equilibrium(&mut sys, 0.0).unwrap();
+        // (diag(4, 9) + 2·[1 1; 1 1]) u = (3, −1), Cramer's rule on [6 2; 2 11]
+        let (a, b, c, d) = (6.0, 2.0, 2.0, 11.0);
+        let det = a * d - b * c;
+        let (f0, f1) = (3.0, -1.0);
+        let want = [(f0 * d - b * f1) / det, (a * f1 - c * f0) / det];
+        for i in 0..2 {
+            assert!((init.u[i] - want[i]).abs() < 1e-14);
+        }
+        let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration).unwrap();
+        let opts = RunOptions {
+            dt: 0.01,
+            n_steps: 100,
+            ..Default::default()
+        };
+        let r = simulate(&mut sys, &mut integ, &init, &opts, &mut []).unwrap();
+        for i in 0..2 {
+            assert!((r.final_state.u[i] - want[i]).abs() < 1e-13);
+            assert!(r.final_state.v[i].abs() < 1e-12);
+        }
     }
 }

@@ -73,7 +73,9 @@ pub mod validation;
 
 pub use damping::{Rayleigh, modal_damping_matrix};
 pub use dense::{DenseStiffnessFn, DenseSystem, SolveStats};
-pub use driver::{Channel, ChannelFn, InitialState, RunOptions, RunResult, State, simulate};
+pub use driver::{
+    Channel, ChannelFn, InitialState, RunOptions, RunResult, State, simulate, static_equilibrium,
+};
 pub use error::{NewmarkError, Result};
 pub use lowrank::SparseBase;
 pub use lowrank::{

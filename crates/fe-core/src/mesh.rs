@@ -273,6 +273,20 @@ impl Mesh {
         Ok(i)
     }
 
+    /// Rebuild the id → index map after `nodes` was edited directly
+    /// (readers and generators that push into `nodes` call this once).
+    /// Returns the first duplicate id, if any.
+    pub fn rebuild_index(&mut self) -> Option<u64> {
+        self.index_of.clear();
+        let mut dup = None;
+        for (i, n) in self.nodes.iter().enumerate() {
+            if self.index_of.insert(n.id, i).is_some() && dup.is_none() {
+                dup = Some(n.id);
+            }
+        }
+        dup
+    }
+
     /// Index of a node id.
     pub fn node_index(&self, id: u64) -> Option<usize> {
         self.index_of.get(&id).copied()

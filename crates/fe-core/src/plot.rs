@@ -176,6 +176,7 @@ impl LinePlot {
                     .y_desc(self.y_label.as_str())
                     .label_style((FAMILY, 13))
                     .axis_desc_style((FAMILY, 15))
+                    .y_label_formatter(&|v| format_tick(*v))
                     .draw()
                     .map_err(|e| err(&e))?;
                 for (i, s) in self.series.iter().enumerate() {
@@ -212,7 +213,7 @@ impl LinePlot {
             .caption(self.title.as_str(), font)
             .margin(12)
             .x_label_area_size(42)
-            .y_label_area_size(78);
+            .y_label_area_size(110);
         if self.log_y {
             body!(
                 builder
@@ -228,6 +229,21 @@ impl LinePlot {
         }
         root.present().map_err(|e| err(&e))?;
         Ok(())
+    }
+}
+
+/// Compact tick labels: plain decimals for moderate magnitudes, otherwise
+/// scientific notation with three significant digits.
+fn format_tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-2..1e4).contains(&a) {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:.2e}")
     }
 }
 

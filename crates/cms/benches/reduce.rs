@@ -1,7 +1,8 @@
 //! Time to Craig–Bampton-reduce a tube component (a stand-in for the ring
 //! gear rim) with 6 interface nodes at one end plus a 100-node end ring tied
 //! to a reference node by an RBE3 link, keeping 30 fixed-interface modes.
-//! Sizes: 100 × {36, 72, 144} nodes = {21.6k, 43.2k, 86.4k} DOFs.
+//! Sizes: 100 × {36, 72} nodes = {21.6k, 43.2k} DOFs; set `CMS_BENCH_FULL=1`
+//! to add the 86.4k-DOF component of issue 7 (about a minute per sample).
 //! Memory and the breakdown per phase: `cargo run --release -p cms --example reduce_scaling`.
 #![allow(missing_docs)]
 
@@ -38,7 +39,11 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("craig_bampton_tube_rbe3_30_modes");
     g.sample_size(10);
     g.measurement_time(std::time::Duration::from_secs(5));
-    for n_axial in [36usize, 72, 144] {
+    let mut sizes = vec![36usize, 72];
+    if std::env::var_os("CMS_BENCH_FULL").is_some() {
+        sizes.push(144);
+    }
+    for n_axial in sizes {
         let (k, m, b) = component(n_axial);
         let opts = CbOptions::with_modes(30);
         g.bench_function(format!("{}_dofs", k.nrows()), |bch| {

@@ -279,8 +279,26 @@ impl CraigBampton {
                 modes: nk,
                 ..opts.modal.clone()
             };
-            let res = solve_modes(&kii, &mii, &mo)
-                .map_err(CmsError::core("Craig–Bampton: fixed-interface modes"))?;
+            // A cut through a cluster of (near-)repeated eigenvalues can make
+            // the Sturm check report one more mode below the bound; any basis
+            // of the cluster is a valid CB basis, so solve for the whole
+            // cluster once and keep the lowest nk.
+            let res = match solve_modes(&kii, &mii, &mo) {
+                Err(fe_core::CoreError::MissedModes { expected, .. })
+                    if expected > nk && expected <= nk + 8 && expected <= ni =>
+                {
+                    solve_modes(
+                        &kii,
+                        &mii,
+                        &ModalOptions {
+                            modes: expected,
+                            ..mo.clone()
+                        },
+                    )
+                }
+                r => r,
+            }
+            .map_err(CmsError::core("Craig–Bampton: fixed-interface modes"))?;
             let mut phi = Vec::with_capacity(ni * nk);
             for v in res.modes.iter().take(nk) {
                 phi.extend_from_slice(v);

@@ -12,7 +12,7 @@ use crate::util::{TimeFn, check_dense, gemv};
 
 /// Callback that overwrites the dense stiffness `K(t)` (N/m, column-major
 /// `n × n`) at time `t` (s).
-pub type DenseStiffnessFn = Box<dyn FnMut(f64, MatMut<'_, f64>)>;
+pub type DenseStiffnessFn = Box<dyn FnMut(f64, MatMut<'_, f64>) + Send>;
 
 /// Work counters of a system (russell practice: tests assert them).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -5,7 +5,9 @@ use faer::{Accum, Mat, MatMut, MatRef, Par};
 use fe_core::{CoreError, Result as CoreResult};
 
 /// A boxed callback `f(t, out)` that fills `out` (already zeroed) at time `t` (s).
-pub type TimeFn = Box<dyn FnMut(f64, &mut [f64])>;
+/// `Send`, so systems can be built up front and moved to worker threads for
+/// parallel load-case sweeps.
+pub type TimeFn = Box<dyn FnMut(f64, &mut [f64]) + Send>;
 
 /// A load callback that leaves `F(t) = 0`.
 pub fn zero_load() -> TimeFn {
@@ -122,6 +124,17 @@ pub(crate) fn check_dense(what: &'static str, a: &Mat<f64>, n: usize) -> CoreRes
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn systems_are_send() {
+        fn send<T: Send>() {}
+        send::<crate::DenseSystem>();
+        send::<crate::SparseSystem>();
+        send::<crate::LowRankSystem<crate::DenseBase>>();
+        send::<crate::LowRankSystem<crate::SparseBase>>();
+        send::<crate::ModalSystem>();
+        send::<crate::NewmarkIntegrator>();
+    }
 
     #[test]
     fn small_solve_pivots() {

@@ -167,15 +167,16 @@ def write_case(d, name, support, bcdesc, modes, elements, nchecks, rigid):
                 '(axial, torsion); see validation/tools/timoshenko_reference.py and reference.toml. '
                 'Tolerance 0.5 % relative: the foundation issue requirement for 40 elements; the element '
                 'converges from above at O(h^4) (fe-beam-convergence), so the error at 40 elements is far '
-                'smaller. Rigid-body modes: absolute 0.05 Hz, the round-off level of sqrt(|lambda|) for '
-                'K - sigma M with this stiffness scale."""\n')
+                'smaller. Rigid-body modes: absolute 0.001 Hz; the Rayleigh-quotient refinement of the modal solver '
+                'leaves |lambda| at round-off (measured |f| <= 1.1e-4 Hz), while an unrefined dense solution '
+                'would show ~0.1 Hz (epsilon times lambda_max of the rotational DOFs)."""\n')
         i = 0
         for kind, v in modes[:nm]:
             i += 1
             f.write('\n[[check]]\n')
             f.write(f'quantity = "f{i}_hz"\nreference = {v:.9g}\n')
             if kind == 'rigid':
-                f.write('tolerance = 0.05\nrelative = false\n')
+                f.write('tolerance = 0.001\nrelative = false\n')
             else:
                 f.write('tolerance = 0.005\nrelative = true\n')
             f.write(f'source = "{kind} mode, analytic (reference.toml)"\n')

@@ -272,7 +272,11 @@ fn refgen(args: &[String]) -> Result<bool> {
         .with_context(|| format!("reading {}", root.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("ccx").is_dir())
-        .filter(|p| filter.as_deref().is_none_or(|f| p.to_string_lossy().contains(f)))
+        .filter(|p| {
+            filter
+                .as_deref()
+                .is_none_or(|f| p.to_string_lossy().contains(f))
+        })
         .collect();
     dirs.sort();
     for dir in dirs {

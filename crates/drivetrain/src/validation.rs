@@ -53,8 +53,9 @@ fn shaft_modes(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     let inp: Input = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let model = FeModel::from_inp(&dir.join(&inp.input)).map_err(|e| e.to_string())?;
     let (k, m) = model.assemble().map_err(|e| e.to_string())?;
-    let res = fe_core::modal::solve_modes(&k, &m, &fe_core::modal::ModalOptions::with_modes(inp.modes))
-        .map_err(|e| e.to_string())?;
+    let res =
+        fe_core::modal::solve_modes(&k, &m, &fe_core::modal::ModalOptions::with_modes(inp.modes))
+            .map_err(|e| e.to_string())?;
     let mut out = BTreeMap::new();
     let mut counts = BTreeMap::new();
     let mut mphi = vec![0.0; m.nrows()];

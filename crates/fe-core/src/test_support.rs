@@ -292,8 +292,10 @@ pub mod cases {
             RefSpec::Value(v) => Ok(*v),
             RefSpec::File { file, key, index } => {
                 let p = dir.join(file);
-                let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-                let table: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+                let text =
+                    std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                let table: toml::Table =
+                    toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
                 let v = table
                     .get(key)
                     .ok_or_else(|| format!("{}: no key {key}", p.display()))?;

@@ -44,6 +44,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ch.solve_vec(&mut x)?;
     }
     let t_solve = t.elapsed().as_secs_f64() / 10.0;
+    // one block solve of 16 right-hand sides vs 16 single solves
+    let nrhs = 16;
+    let mut blk = vec![1.0; n * nrhs];
+    let t = Instant::now();
+    ch.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut blk, n, nrhs));
+    let t_block = t.elapsed().as_secs_f64();
+    println!(
+        "block solve of {nrhs} RHS {t_block:.3} s ({:.4} s per RHS) vs single solve {t_solve:.4} s",
+        t_block / nrhs as f64
+    );
     let t = Instant::now();
     let c = sturm_count(&a.k, &a.m, (2.0 * std::f64::consts::PI * 1000.0f64).powi(2))?;
     let t_sturm = t.elapsed().as_secs_f64();

@@ -646,3 +646,52 @@ fn ccx_parser_reads_the_stored_reference_tables() {
         }
     }
 }
+
+#[test]
+fn carrier_sets_and_clamped_modes() {
+    let p = ShellProps::default();
+    let spec = CarrierSpec {
+        plate: AnnulusSpec {
+            inner_radius: 0.1,
+            outer_radius: 0.4,
+            z: 0.0,
+            n_circ: 8,
+            n_radial: 2,
+            holes: Some(HolePattern {
+                count: 4,
+                pitch_radius: 0.25,
+                radius: 0.05,
+                n_ring: 1,
+            }),
+        },
+        separation: 0.2,
+        web_thickness: 0.02,
+        n_web: 2,
+    };
+    let mesh = generators::carrier(&spec, &p).unwrap();
+    assert_eq!(mesh.blocks.len(), 2);
+    // hole edge: 2·(2·2 + 2·2) nodes per plate, both plates in each PIN set
+    for k in 1..=4 {
+        assert_eq!(mesh.node_sets[&format!("PIN{k}")].len(), 2 * 16);
+    }
+    let bore = mesh.node_sets["BORE"].len();
+    assert_eq!(
+        bore,
+        mesh.node_sets["BORE_A"].len() + mesh.node_sets["BORE_B"].len()
+    );
+    // webs share nodes with both plates: the radial line of each web has
+    // 2·n_radial + 1 nodes on each plate
+    let els = elements_from_mesh(&mesh, BlockSelection::AllShells).unwrap();
+    let webs = &mesh
+        .blocks
+        .iter()
+        .find(|b| b.elset.as_deref() == Some("WEBS"))
+        .unwrap()
+        .ids;
+    assert_eq!(webs.len(), 4 * 2 * 2);
+    // clamped at both bores the carrier is stable and its modes are positive
+    let r =
+        fe_shell::model::modal_analysis(&mesh, &["BORE"], 6, ShellOptions::default(), 2).unwrap();
+    assert!(r.frequencies_hz[0] > 1.0, "{:?}", r.frequencies_hz);
+    assert_eq!(r.n_elements, els.len());
+}

@@ -1,10 +1,12 @@
 //! Criterion benchmarks of the clamped ring-gear rim (R = 0.75 m,
 //! L = 0.3 m, t = 0.04 m): one element's K and M, all element matrices and
 //! the assembly of the 192 × 24 mesh (≈ 83k free DOFs), and the complete
-//! modal analysis (20 modes) of the 48 × 6 and 96 × 12 meshes. The complete
-//! 192 × 24 modal analysis takes tens of seconds per run (dominated by
-//! `fe_core::modal::solve_modes`) and is timed once, side by side with
-//! CalculiX, by `cargo run --release -p fe-shell --example rim_performance -- --ccx`.
+//! modal analysis (20 modes) of the 48 × 6 mesh. With
+//! `FE_SHELL_BENCH_FULL=1` also the complete modal analyses of the 96 × 12
+//! and 192 × 24 meshes (the latter ≈ 25–40 s per run, dominated by
+//! `fe_core::modal::solve_modes`, so ≥ 10 samples take minutes). The
+//! side-by-side timing with CalculiX is
+//! `cargo run --release -p fe-shell --example rim_performance -- --ccx`.
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -48,7 +50,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("element matrices + assembly 192x24", |b| {
         b.iter(|| black_box(assemble(&els, &dofs, threads).unwrap()))
     });
-    for (nc, na) in [(48, 6), (96, 12)] {
+    let full = std::env::var_os("FE_SHELL_BENCH_FULL").is_some();
+    let sizes: &[(usize, usize)] = if full {
+        &[(48, 6), (96, 12), (192, 24)]
+    } else {
+        &[(48, 6)]
+    };
+    for &(nc, na) in sizes {
         let m = cylinder(0.75, 0.3, nc, na, &props()).unwrap();
         g.bench_function(format!("modal 20 modes {nc}x{na}"), |b| {
             b.iter(|| {

@@ -75,9 +75,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             peak_rss_mb()
         );
         println!(
-            "        first fixed-interface frequencies (Hz): {:?}; n_reduced = {}",
+            "        first fixed-interface frequencies (Hz): {:?}; n_reduced = {}; modal: {} solves, {} restarts",
             &cb.fixed_interface_frequencies_hz()[..4],
-            cb.n_reduced()
+            cb.n_reduced(),
+            s.modal_operator_applications,
+            s.modal_restarts
         );
         rows.push(vec![
             cc.k.nrows() as f64,

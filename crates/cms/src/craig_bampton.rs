@@ -27,8 +27,13 @@
 //! # Cost and memory
 //! Factor of `K_ii`: `nnz(L)` floats (the dominant memory for shells and
 //! solids); `Ψ`: `n_i · n_b` floats; `Φ`: `n_i · n_k` floats; the modal solve
-//! factors `K_ii − σ M_ii` once more and keeps a Lanczos basis of about
-//! `3 · n_i · 2n_k` floats. Time: one factorization (O(Σ c_j²)), `n_b + ~4 n_k`
+//! factors `K_ii − σ M_ii` once more (plus an LDLᵀ for its Sturm check) and
+//! keeps a Lanczos basis of about `3 · n_i · 2n_k` floats.
+//!
+//! Measured (release, 2 shared cores; README "Benchmark"): an 86.4k-DOF S8
+//! shell rim with 6 interface nodes and a 100-node RBE3 arc, 30 modes:
+//! 45 s, of which 42 s in the eigen solve and 1.4 s for the constraint
+//! modes, 2.1 GB peak RSS. Time: one factorization (O(Σ c_j²)), `n_b + ~4 n_k`
 //! triangular solve pairs (O(nnz(L)) each) and O(nnz · (n_b + n_k)) products.
 
 use std::time::Instant;
@@ -127,10 +132,16 @@ pub struct ReductionStats {
     pub time_constraint_modes_s: f64,
     /// Wall time of the fixed-interface eigen solve (s).
     pub time_normal_modes_s: f64,
+    /// Operator applications (sparse solves) of the fixed-interface eigen solve.
+    pub modal_operator_applications: usize,
+    /// Lanczos restarts of the fixed-interface eigen solve.
+    pub modal_restarts: usize,
     /// Wall time of the projections (s).
     pub time_projection_s: f64,
-    /// Estimated peak memory of the reduction (bytes): factor (values and
-    /// row indices), Ψ, Φ, `M_ii Ψ`, Lanczos basis.
+    /// Estimated peak memory of the reduction (bytes): the larger of the
+    /// constraint-mode phase (factor of `K_ii`, Ψ) and the eigen phase (two
+    /// factors of the modal solver, Lanczos basis, Ψ, Φ), plus `K_ii`,
+    /// `M_ii` and `M_ii Ψ`. Excludes the caller's K and M.
     pub memory_estimate_bytes: usize,
 }
 
@@ -299,6 +310,8 @@ impl CraigBampton {
                 r => r,
             }
             .map_err(CmsError::core("Craig–Bampton: fixed-interface modes"))?;
+            stats.modal_operator_applications = res.stats.operator_applications;
+            stats.modal_restarts = res.stats.restarts;
             let mut phi = Vec::with_capacity(ni * nk);
             for v in res.modes.iter().take(nk) {
                 phi.extend_from_slice(v);
@@ -307,6 +320,26 @@ impl CraigBampton {
         } else {
             (Vec::new(), Vec::new())
         };
+        // A mechanism in K_ii (boundary DOFs that do not hold every rigid-body
+        // motion) can pass the Cholesky with tiny round-off pivots; detect it
+        // from the lowest fixed-interface eigenvalue, or, for Guyan, from a
+        // Sturm count below a bound far under any elastic eigenvalue.
+        let mean = |v: Vec<f64>| v.iter().map(|x| x.abs()).sum::<f64>() / v.len().max(1) as f64;
+        let tiny = 1e-10 * mean(kii.diag()) / mean(mii.diag()).max(f64::MIN_POSITIVE);
+        let singular = match eigenvalues.first() {
+            Some(&l) => l < tiny,
+            None => {
+                sturm_count(&kii, &mii, tiny)
+                    .map_err(CmsError::core("Craig–Bampton: Sturm check of K_ii"))?
+                    > 0
+            }
+        };
+        if singular {
+            return Err(CmsError::Invalid(format!(
+                "K_ii is singular (a mechanism or rigid-body motion with the {nb} boundary DOFs held): \
+                 the boundary must hold every rigid-body motion of the component"
+            )));
+        }
         stats.time_normal_modes_s = t1.elapsed().as_secs_f64();
 
         // --- projections
@@ -359,8 +392,19 @@ impl CraigBampton {
         } else {
             0
         };
+        // phase 1: factor of K_ii (values + row indices) and the Ψ block;
+        // phase 2 (the factor of K_ii is dropped first): the modal solver's
+        // factor of K_ii − σM and its Sturm LDLᵀ (same pattern, about the
+        // same size each), the Lanczos basis, Ψ, Φ; always: K_ii, M_ii, M_ii Ψ.
+        let factor = stats.nnz_factor * 16;
+        let phase1 = factor + 8 * ni * nb;
+        let phase2 = if nk > 0 {
+            2 * factor + 8 * (ni * nb + ni * nk + lanczos)
+        } else {
+            0
+        };
         stats.memory_estimate_bytes =
-            stats.nnz_factor * 16 + 8 * (ni * nb * 2 + ni * nk + lanczos + kii.nnz() + mii.nnz());
+            phase1.max(phase2) + 8 * (ni * nb) + 12 * (kii.nnz() + mii.nnz());
         Ok(CraigBampton {
             n_full: n,
             boundary: boundary.to_vec(),

@@ -379,3 +379,20 @@ fn assembled_system_matches_the_full_model() {
         prev = Some(f);
     }
 }
+
+#[test]
+fn unsupported_interior_is_a_clear_error() {
+    // a free lattice with one boundary DOF: K_ii keeps rigid-body motions
+    let (_lat, _dofs, k, m) = lattice([2, 2, 3], false);
+    let err = CraigBampton::guyan(&k, &m, &[0]).unwrap_err().to_string();
+    assert!(err.contains("K_ii"), "{err}");
+    // a cut-off asking for more modes than allowed
+    let (lat, dofs, k, m) = lattice([3, 3, 4], true);
+    let b = node_dofs(&dofs, &lat.layer(3));
+    let opts = CbOptions {
+        modes: ModeSelection::CutoffHz(1e9),
+        max_modes: 5,
+        ..Default::default()
+    };
+    assert!(CraigBampton::reduce(&k, &m, &b, &opts).is_err());
+}

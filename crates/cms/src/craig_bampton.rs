@@ -119,6 +119,31 @@ impl CbOptions {
     }
 }
 
+/// fe-core's [`solve_modes`], retried once with a 100× looser Lanczos
+/// residual tolerance and twice the restarts when it reports
+/// [`fe_core::CoreError::NotConverged`]. The eigenvalues are Rayleigh-quotient
+/// refined, so their error is of the order of the squared residual: 10⁻⁸ on
+/// the residual still gives eigenvalues to ~10⁻¹⁶ relative; and any basis is
+/// admissible for Craig–Bampton (it only changes how fast it converges).
+pub fn solve_modes_robust(
+    k: &CscMatrix,
+    m: &CscMatrix,
+    opts: &ModalOptions,
+) -> fe_core::Result<fe_core::modal::ModalResult> {
+    match solve_modes(k, m, opts) {
+        Err(fe_core::CoreError::NotConverged { .. }) => solve_modes(
+            k,
+            m,
+            &ModalOptions {
+                tol: opts.tol * 100.0,
+                max_restarts: opts.max_restarts * 2,
+                ..opts.clone()
+            },
+        ),
+        r => r,
+    }
+}
+
 /// Work and memory figures of one reduction.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReductionStats {
@@ -294,11 +319,11 @@ impl CraigBampton {
             // the Sturm check report one more mode below the bound; any basis
             // of the cluster is a valid CB basis, so solve for the whole
             // cluster once and keep the lowest nk.
-            let res = match solve_modes(&kii, &mii, &mo) {
+            let res = match solve_modes_robust(&kii, &mii, &mo) {
                 Err(fe_core::CoreError::MissedModes { expected, .. })
                     if expected > nk && expected <= nk + 8 && expected <= ni =>
                 {
-                    solve_modes(
+                    solve_modes_robust(
                         &kii,
                         &mii,
                         &ModalOptions {

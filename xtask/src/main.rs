@@ -233,11 +233,11 @@ fn parse_ccx_frequencies(dat: &str) -> Vec<f64> {
         }
         if in_table {
             let f: Vec<&str> = line.split_whitespace().collect();
-            if f.len() >= 4 {
-                if let (Ok(_), Ok(c)) = (f[0].parse::<usize>(), f[3].parse::<f64>()) {
-                    out.push(c);
-                    continue;
-                }
+            if f.len() >= 4
+                && let (Ok(_), Ok(c)) = (f[0].parse::<usize>(), f[3].parse::<f64>())
+            {
+                out.push(c);
+                continue;
             }
             if !out.is_empty() && line.trim().is_empty() {
                 in_table = false;

@@ -51,7 +51,7 @@ pub struct ModalOptions {
     /// below the first elastic eigenvalue of practical meshes.
     pub shift: Option<f64>,
     /// Relative residual tolerance of the Lanczos Ritz pairs,
-    /// `‖Op u − θ u‖_M ≤ tol · θ`.
+    /// `‖Op u − θ u‖ ≤ tol · θ ‖u‖` (Euclidean norms).
     pub tol: f64,
     /// Cap on Lanczos restarts.
     pub max_restarts: usize,
@@ -61,7 +61,9 @@ pub struct ModalOptions {
     pub dense: Option<bool>,
     /// Seed of the start vectors (results are deterministic for a seed).
     pub seed: u64,
-    /// Block size of the Krylov expansion (1–8). A block of `p` start
+    /// Block size of the Krylov expansion (1–16). The operator is applied
+    /// to `p` vectors at once (one multi-RHS sparse solve, several times
+    /// cheaper per vector than single solves), and a block of `p` start
     /// vectors finds eigenvalues of multiplicity up to `p` in one sweep;
     /// higher multiplicities are completed through the Sturm check.
     pub block: usize,
@@ -77,7 +79,7 @@ impl Default for ModalOptions {
             sturm_check: true,
             dense: None,
             seed: 0x5eed_f1e7,
-            block: 2,
+            block: 6,
         }
     }
 }
@@ -454,14 +456,21 @@ struct Op<'a> {
 }
 
 impl Op<'_> {
-    /// Returns (M x, Op x).
-    fn apply(&mut self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
-        let mut mx = vec![0.0; x.len()];
-        self.m.matvec(x, &mut mx);
-        let mut y = mx.clone();
-        self.chol.solve_vec(&mut y)?;
-        self.applications += 1;
-        Ok((mx, y))
+    /// Overwrite the `k` columns of `block` (`n × k`, column-major, holding
+    /// `M x` for each vector x) by `(K − σM)⁻¹ M x` in one multi-RHS solve.
+    fn solve_block(&mut self, block: &mut [f64], k: usize) -> Result<()> {
+        let n = self.m.nrows();
+        if block.len() != n * k {
+            return Err(CoreError::Dimension {
+                context: "Lanczos block solve",
+                expected: n * k,
+                got: block.len(),
+            });
+        }
+        self.chol
+            .solve_in_place(MatMut::from_column_major_slice_mut(block, n, k));
+        self.applications += k;
+        Ok(())
     }
 }
 
@@ -500,7 +509,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         )));
     }
     let nev = opts.modes.min(n);
-    let p = opts.block.clamp(1, 8);
+    let p = opts.block.clamp(1, 16);
     // a few guard pairs beyond the wanted ones so a cluster straddling the
     // cut is resolved before the Sturm check
     let target = (nev + nev.div_ceil(4).max(2)).min(n);
@@ -541,37 +550,66 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         // --- expand the basis (block Krylov of block size p, with full
         // re-orthogonalisation) up to ncv vectors
         let cap = ncv.min(n - locked.theta.len());
-        while basis.v.len() < cap {
-            let j = basis.v.len();
-            let mut x = match pending.pop() {
-                Some(x) => x,
-                None if j >= p => basis.w.col(j - p).to_vec(),
-                None => random_vector(&mut rng, n),
-            };
-            let before = norm_m(&x, m).max(f64::MIN_POSITIVE);
-            let (mut nrm, mut mx) = orthogonalize(&mut x, m, &locked, &basis);
-            if !(nrm > 1e-10 * before) {
-                // the candidate lies in the current space: take a random one
-                x = random_vector(&mut rng, n);
-                (nrm, mx) = orthogonalize(&mut x, m, &locked, &basis);
-                if !(nrm > 0.0) {
-                    break;
+        'expand: while basis.v.len() < cap {
+            // gather a block of up to p new M-orthonormal vectors, then apply
+            // the operator to the whole block with one multi-RHS solve (a
+            // block solve costs far less per vector than single solves)
+            let j0 = basis.v.len();
+            let nb = p.min(cap - j0);
+            let mut added = 0usize;
+            for b in 0..nb {
+                let mut x = match pending.pop() {
+                    Some(x) => x,
+                    None if j0 + b >= p => basis.w.col(j0 + b - p).to_vec(),
+                    None => random_vector(&mut rng, n),
+                };
+                let before = norm(&x).max(f64::MIN_POSITIVE);
+                let (mut nrm, mut mx) = orthogonalize(&mut x, m, &locked, &basis);
+                if !(norm(&x) > 1e-10 * before) || !(nrm > 0.0) {
+                    // the candidate lies in the current space: take a random one
+                    x = random_vector(&mut rng, n);
+                    (nrm, mx) = orthogonalize(&mut x, m, &locked, &basis);
+                    if !(nrm > 0.0) {
+                        break;
+                    }
+                }
+                for (xi, mi) in x.iter_mut().zip(mx.iter_mut()) {
+                    *xi /= nrm;
+                    *mi /= nrm;
+                }
+                basis.v.push(&x);
+                basis.mv.push(&mx);
+                added += 1;
+            }
+            if added == 0 {
+                break 'expand;
+            }
+            let mut w_block = basis.mv.data[j0 * n..(j0 + added) * n].to_vec();
+            op.solve_block(&mut w_block, added)?;
+            for b in 0..added {
+                let w = &w_block[b * n..(b + 1) * n];
+                basis.w.push(w);
+            }
+            // new columns of T = Vᵀ M W (T is symmetrised before use)
+            let mtot = j0 + added;
+            for row in t.iter_mut() {
+                row.resize(mtot, 0.0);
+            }
+            t.resize(mtot, vec![0.0; mtot]);
+            for b in 0..added {
+                let col = basis.mv.t_mul(basis.w.col(j0 + b));
+                for (i, v) in col.iter().enumerate() {
+                    // column j0+b exactly; its mirror for the old rows (the
+                    // new-new block gets both triangles from its columns)
+                    t[i][j0 + b] = *v;
+                    if i < j0 {
+                        t[j0 + b][i] = *v;
+                    }
                 }
             }
-            for (xi, mi) in x.iter_mut().zip(mx.iter_mut()) {
-                *xi /= nrm;
-                *mi /= nrm;
+            if added < nb {
+                break 'expand;
             }
-            let (_, w) = op.apply(&x)?;
-            let mut col = basis.mv.t_mul(&w);
-            col.push(dot(&mx, &w));
-            for (i, row) in t.iter_mut().enumerate() {
-                row.push(col[i]);
-            }
-            t.push(col);
-            basis.v.push(&x);
-            basis.mv.push(&mx);
-            basis.w.push(&w);
         }
         let mb = basis.v.len();
         if mb == 0 {
@@ -614,7 +652,10 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 for ((ri, wi), ui) in r.iter_mut().zip(wu.col(c)).zip(uu.col(c)) {
                     *ri = wi - theta * ui;
                 }
-                let rel = norm_m(&r, m) / theta;
+                // relative residual ‖Op u − θu‖ / (θ‖u‖) in the Euclidean
+                // norm (no extra M product per candidate; the M-norm
+                // backward error of the result is computed in `finish`)
+                let rel = norm(&r) / (theta * norm(uu.col(c)).max(f64::MIN_POSITIVE));
                 if c < still_wanted {
                     worst_residual = worst_residual.max(rel);
                 }
@@ -747,8 +788,4 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
 
 fn random_vector(rng: &mut SplitMix, n: usize) -> Vec<f64> {
     (0..n).map(|_| rng.next_f64()).collect()
-}
-
-fn norm_m(x: &[f64], m: &CscMatrix) -> f64 {
-    m.quad(x, x).max(0.0).sqrt()
 }

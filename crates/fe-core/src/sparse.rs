@@ -328,20 +328,56 @@ impl CscMatrix {
         }
     }
 
-    /// Largest `|a_ij − a_ji|` over the largest `|a_ij|` (0 for an empty matrix).
+    /// The transpose (O(nnz), counting sort by row).
+    pub fn transpose(&self) -> CscMatrix {
+        let mut col_ptr = vec![0usize; self.nrows + 1];
+        for &r in &self.row_idx {
+            col_ptr[r + 1] += 1;
+        }
+        for i in 0..self.nrows {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let mut next = col_ptr.clone();
+        let mut row_idx = vec![0usize; self.nnz()];
+        let mut values = vec![0.0; self.nnz()];
+        for j in 0..self.ncols {
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let r = self.row_idx[k];
+                let pos = next[r];
+                next[r] += 1;
+                row_idx[pos] = j;
+                values[pos] = self.values[k];
+            }
+        }
+        CscMatrix {
+            nrows: self.ncols,
+            ncols: self.nrows,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+
+    /// Largest `|a_ij − a_ji|` over the largest `|a_ij|` (0 for an empty
+    /// matrix); O(nnz) through the transpose.
     pub fn asymmetry(&self) -> f64 {
         let scale = self.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if scale == 0.0 {
             return 0.0;
         }
-        let mut worst = 0.0f64;
-        for j in 0..self.ncols {
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                let i = self.row_idx[k];
-                worst = worst.max((self.values[k] - self.get(j, i)).abs());
-            }
+        let t = self.transpose();
+        if t.same_pattern(self) {
+            let worst = self
+                .values
+                .iter()
+                .zip(&t.values)
+                .fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
+            return worst / scale;
         }
-        worst / scale
+        let d = self
+            .lin_comb(1.0, &t, -1.0)
+            .unwrap_or_else(|_| self.clone());
+        d.values.iter().fold(0.0f64, |w, v| w.max(v.abs())) / scale
     }
 
     /// A faer view of the matrix (zero copy).
@@ -377,6 +413,11 @@ mod tests {
         let b = CscMatrix::diagonal(&[1.0, 1.0]);
         let c = a.lin_comb(1.0, &b, -2.0).unwrap();
         assert_eq!(c.to_dense(), vec![0.0, 2.0, 0.0, 1.0]);
+        let at = a.transpose();
+        assert_eq!(at.get(0, 1), 2.0);
+        assert_eq!(at.get(1, 0), 0.0);
+        assert!(a.asymmetry() > 0.5);
+        assert_eq!(CscMatrix::diagonal(&[1.0, 2.0]).asymmetry(), 0.0);
         let s = a.submatrix(&[1], &[0, 1]);
         assert_eq!(s.to_dense(), vec![2.0, 3.0]);
     }

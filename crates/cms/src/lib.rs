@@ -20,6 +20,37 @@
 //! * [`synthetic`]: a 3-D frame lattice used by tests, validation and the
 //!   benchmark (cms depends on fe-core only).
 //!
+//! # Example
+//! ```no_run
+//! use cms::synthetic::{FrameProps, Lattice};
+//! use cms::{CbOptions, ConstrainedComponent, CraigBampton, Mpc, Rbe3};
+//! use fe_core::{DofMap, Substructure};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! // a component: K, M on the free DOFs of a DofMap, with node positions
+//! let lat = Lattice::new([4, 4, 8], 0.1, &FrameProps::default())?;
+//! let mut dofs = DofMap::new(lat.coords.len());
+//! for n in lat.layer(0) {
+//!     dofs.fix_node(n)?;
+//! }
+//! dofs.renumber();
+//! let (k, m) = lat.assemble(&dofs)?;
+//! // tie the top face to one 6-DOF reference node (a bearing seat)
+//! let link = Mpc::Rbe3(Rbe3 { reference: [0.15, 0.15, 0.8], nodes: lat.layer(7), weights: None });
+//! let cc = ConstrainedComponent::new(&k, &m, &dofs, &lat.coords, &[link])?;
+//! let boundary = cc.reference_dofs(0).ok_or("no reference")?;
+//! // Craig–Bampton with 30 fixed-interface modes, save for reuse
+//! let cb = CraigBampton::reduce(&cc.k, &cc.m, &boundary, &CbOptions::with_modes(30))?;
+//! assert_eq!(cb.n_reduced(), 36);
+//! cms::save(&cb, &cms::ComponentMeta::default(), std::path::Path::new("top.fdxcms"))?;
+//! // full displacements from reduced coordinates
+//! let x = vec![0.0; cb.n_reduced()];
+//! let u = cc.expand(&cb.recover(&x)?)?;
+//! # let _ = u;
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! Non-goals: nonlinear or geometric-stiffness reduction, free-interface
 //! (Rubin/MacNeal) methods, residual flexibility, automatic interface
 //! detection.

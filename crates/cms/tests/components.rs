@@ -396,3 +396,51 @@ fn unsupported_interior_is_a_clear_error() {
     };
     assert!(CraigBampton::reduce(&k, &m, &b, &opts).is_err());
 }
+
+#[test]
+fn rbe3_weights_distribute_a_centroidal_force_in_proportion() {
+    // 4 nodes in a square, weights 1..4; reference at the weighted centroid
+    let xs = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
+    let w = [1.0, 2.0, 3.0, 4.0];
+    let sw: f64 = w.iter().sum();
+    let c = [0, 1, 2].map(|q| xs.iter().zip(&w).map(|(x, wi)| wi * x[q]).sum::<f64>() / sw);
+    let wm = cms::mpc::rbe3_weights(c, &xs, &w).unwrap();
+    // force F = (0, 0, 10) at the reference: f_i = Wᵀ F, z component = w_i F / Σw
+    for (i, wi) in w.iter().enumerate() {
+        let fz = wm[2][3 * i + 2] * 10.0;
+        assert!((fz - wi * 10.0 / sw).abs() < 1e-13, "node {i}: {fz}");
+    }
+    // rigid translation of the nodes gives the same reference translation, no rotation
+    let u: Vec<f64> = (0..4).flat_map(|_| [1.0, -2.0, 3.0]).collect();
+    let r: Vec<f64> = wm
+        .iter()
+        .map(|row| row.iter().zip(&u).map(|(a, b)| a * b).sum())
+        .collect();
+    for (got, want) in r.iter().zip([1.0, -2.0, 3.0, 0.0, 0.0, 0.0]) {
+        assert!((got - want).abs() < 1e-14);
+    }
+}
+
+#[test]
+fn rbe2_without_rotations_keeps_the_dependent_rotations() {
+    let (lat, dofs, k, m) = lattice([3, 3, 3], true);
+    let top = lat.layer(2);
+    let mpc = cms::Mpc::Rbe2(cms::Rbe2 {
+        reference: [0.1, 0.1, 0.2],
+        nodes: top.clone(),
+        rotations: false,
+    });
+    let cc = cms::ConstrainedComponent::new(&k, &m, &dofs, &lat.coords, &[mpc]).unwrap();
+    assert_eq!(cc.n(), k.nrows() - 3 * top.len() + 6);
+    for &n in &top {
+        assert!(cc.dof(n, 0).is_none());
+        assert!(cc.dof(n, 3).is_some());
+    }
+    // still a congruence: positive definite
+    assert!(fe_core::linalg::SparseCholesky::new(&cc.k, "K̃").is_ok());
+}

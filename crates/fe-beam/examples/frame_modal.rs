@@ -2,9 +2,8 @@
 //! timing breakdown: `cargo run --release -p fe-beam --example frame_modal -- [n] [levels] [modes]`.
 use std::time::Instant;
 
-use fe_beam::{BeamMaterial, BeamSection, TimoshenkoBeam};
 use fe_core::modal::{ModalOptions, solve_modes};
-use fe_core::{Assembler, DofMap, Element, MatrixKind};
+use fe_core::{Assembler, Element, MatrixKind};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<usize> = std::env::args()
@@ -24,7 +23,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t2 = Instant::now();
     let r = solve_modes(&k, &m, &ModalOptions::with_modes(modes))?;
     let t3 = Instant::now();
-    let _ = DofMap::new(0);
     println!(
         "{} DOFs, {} elements, nnz {}: pattern {:.3} s, values {:.3} s, modal {:.3} s; stats {:?}",
         dofs.n_free(),

@@ -1,7 +1,7 @@
 //! Assembly and modal solve of a 3-D beam frame of ≥ 50,000 DOFs, 20 modes.
 use criterion::{Criterion, criterion_group, criterion_main};
 use fe_core::modal::{ModalOptions, solve_modes};
-use fe_core::{Assembler, DofMap, Element, MatrixKind};
+use fe_core::{Assembler, Element, MatrixKind};
 
 fn bench(c: &mut Criterion) {
     let (dofs, beams) = fe_beam::validation::frame(30, 10).expect("frame"); // 30·30·10 free nodes = 54,000 DOFs

@@ -100,7 +100,7 @@ proptest! {
         let mut kk = vec![0.0; 144];
         s.stiffness(&mut kk).unwrap();
         for d in 0..6 {
-            let mut u = vec![0.0; 12];
+            let mut u = [0.0; 12];
             u[d] = 1.0;
             u[d + 6] = 1.0;
             for row in 0..12 {

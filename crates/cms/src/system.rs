@@ -83,6 +83,12 @@ fn dense_triplets(
 
 impl ReducedSystem {
     /// Assemble `parts` and `elements` (node indices of the system `dofs`).
+    ///
+    /// Every free DOF of `dofs` must be touched by a part's interface or an
+    /// element (fix the others in `dofs`): an untouched DOF has no stiffness
+    /// or mass and makes the system singular. The result can be reduced
+    /// again (physics.md §7 step 3) with [`CraigBampton::reduce`], keeping the
+    /// gear, bearing and torque nodes as boundary.
     pub fn assemble(dofs: &DofMap, parts: &[Part<'_>], elements: &[&dyn Element]) -> Result<Self> {
         let np = dofs.n_free();
         let ng = dofs.n_global();

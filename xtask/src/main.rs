@@ -27,6 +27,7 @@ const RUNNERS: &[(&str, Runner)] = &[
     ("wind-loads", wind_loads::validation::run),
     ("platform", platform::validation::run),
     ("drivetrain", drivetrain::validation::run),
+    ("cms", cms::validation::run),
 ];
 
 /// Crates that only the composition root (and xtask) may combine.

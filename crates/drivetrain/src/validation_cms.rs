@@ -17,32 +17,15 @@
 //! static interface exactness, recovery).
 //!
 //! The runners need the `cms` crate as a dependency of `drivetrain`
-//! (`cms = { path = "../cms" }` in `crates/drivetrain/Cargo.toml`); until
-//! it is added they are compiled out and report that as an error.
-// `feature = "cms"` is not declared in drivetrain's Cargo.toml yet (the lead
-// wires the dependency); keep the gate from warning until then.
-#![allow(unexpected_cfgs)]
+//! (a dependency of drivetrain).
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Run a `drivetrain/cms-...` case; `None` for other runners.
 pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
-    #[cfg(feature = "cms")]
-    {
-        imp::run(runner, dir)
-    }
-    #[cfg(not(feature = "cms"))]
-    {
-        let _ = dir;
-        runner.starts_with("drivetrain/cms-").then(|| {
-            Err("drivetrain was built without the `cms` dependency (add `cms = { path = \"../cms\" }` \
-                 and the `cms` feature to crates/drivetrain/Cargo.toml)"
-                .to_string())
-        })
-    }
+    imp::run(runner, dir)
 }
 
-#[cfg(feature = "cms")]
 mod imp {
     use std::collections::BTreeMap;
     use std::path::Path;

@@ -545,6 +545,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
     let mut factorizations = 1usize;
     let mut sturm: Option<SturmCheck> = None;
     let mut worst_residual = f64::INFINITY;
+    let mut sturm_missing = 0usize;
 
     loop {
         // --- expand the basis (block Krylov of block size p, with full
@@ -644,6 +645,13 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         let mut unconverged_seen = 0usize;
         worst_residual = 0.0;
         let mut r = vec![0.0; n];
+        let theta_max = locked
+            .theta
+            .iter()
+            .copied()
+            .chain(cand.first().map(|&i| s[i]))
+            .fold(0.0f64, f64::max);
+        let locked_before = locked.theta.len();
         for (c, &idx) in cand.iter().enumerate() {
             let theta = s[idx];
             let lockable = c < still_wanted + p && unconverged_seen <= p;
@@ -659,7 +667,14 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 if c < still_wanted {
                     worst_residual = worst_residual.max(rel);
                 }
-                converged = lockable && rel <= opts.tol;
+                // round-off floor: Op u is computed to about ε‖Op‖‖u‖, and
+                // ‖Op‖ ≈ θ_max, so pairs with θ ≪ θ_max cannot reach a
+                // residual below ~ε·θ_max/θ; demanding more stalls the
+                // iteration (seen on lattice components). The Rayleigh-quotient
+                // refinement in `finish` keeps the eigenvalue error quadratic
+                // in this residual.
+                let floor = 1e4 * f64::EPSILON * theta_max / theta;
+                converged = lockable && rel <= opts.tol.max(floor);
                 if !converged {
                     unconverged_seen += 1;
                     if residual_dirs.len() < p {
@@ -677,7 +692,13 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         }
 
         let mut extra_random = 0usize;
-        if locked.theta.len() >= target {
+        // the Sturm check (one LDLᵀ) runs when the wanted count is reached
+        // and again only after further pairs were locked
+        let newly_locked = locked.theta.len() > locked_before;
+        if locked.theta.len() >= target && !(newly_locked || sturm.is_none()) {
+            // no new pair since the last (failed) check: keep searching
+            extra_random = sturm_missing.min(8);
+        } else if locked.theta.len() >= target {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
             lams.sort_by(f64::total_cmp);
             if !opts.sturm_check {
@@ -708,7 +729,8 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             }
             // modes are missing (repeated eigenvalues whose further copies
             // the block Krylov space lacks): widen the search with random vectors
-            extra_random = (count - ours).min(8);
+            sturm_missing = count - ours;
+            extra_random = sturm_missing.min(8);
         }
         if restarts >= opts.max_restarts {
             return Err(CoreError::NotConverged {

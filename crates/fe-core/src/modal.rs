@@ -218,8 +218,8 @@ fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     let mut kx = vec![0.0; n];
     let mut mx = vec![0.0; n];
     for (phi, lam) in res.modes.iter_mut().zip(res.eigenvalues.iter_mut()) {
-        k.matvec(phi, &mut kx);
-        m.matvec(phi, &mut mx);
+        k.matvec_symmetric(phi, &mut kx);
+        m.matvec_symmetric(phi, &mut mx);
         let mm = dot(phi, &mx);
         if mm > 0.0 {
             *lam = dot(phi, &kx) / mm;
@@ -248,8 +248,8 @@ fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     res.residuals.clear();
     let mut mphi: Vec<Vec<f64>> = Vec::with_capacity(res.modes.len());
     for (phi, &lam) in res.modes.iter().zip(&res.eigenvalues) {
-        k.matvec(phi, &mut kx);
-        m.matvec(phi, &mut mx);
+        k.matvec_symmetric(phi, &mut kx);
+        m.matvec_symmetric(phi, &mut mx);
         let r: f64 = kx
             .iter()
             .zip(&mx)
@@ -485,7 +485,7 @@ fn orthogonalize(x: &mut [f64], m: &CscMatrix, locked: &Locked, basis: &Basis) -
         basis.v.sub_mul(&cb, x);
     }
     let mut mx = vec![0.0; x.len()];
-    m.matvec(x, &mut mx);
+    m.matvec_symmetric(x, &mut mx);
     let nrm = dot(x, &mx).max(0.0).sqrt();
     (nrm, mx)
 }

@@ -211,6 +211,31 @@ impl CscMatrix {
         }
     }
 
+    /// `y = A x` for a symmetric `A`, computed as `Aᵀx` column by column
+    /// (a gather and a dot per column: no scattered writes, several times
+    /// faster than [`CscMatrix::matvec`] on large matrices). Only valid when
+    /// `A` is symmetric.
+    pub fn matvec_symmetric(&self, x: &[f64], y: &mut [f64]) {
+        for (j, yj) in y.iter_mut().enumerate().take(self.ncols) {
+            let (a, b) = (self.col_ptr[j], self.col_ptr[j + 1]);
+            let rows = &self.row_idx[a..b];
+            let vals = &self.values[a..b];
+            let mut s = [0.0f64; 4];
+            let chunks = rows.len() / 4;
+            for c in 0..chunks {
+                for l in 0..4 {
+                    let k = 4 * c + l;
+                    s[l] += vals[k] * x[rows[k]];
+                }
+            }
+            let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+            for k in 4 * chunks..rows.len() {
+                t += vals[k] * x[rows[k]];
+            }
+            *yj = t;
+        }
+    }
+
     /// `xᵀ A y`.
     pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut s = 0.0;
@@ -413,6 +438,16 @@ mod tests {
         let b = CscMatrix::diagonal(&[1.0, 1.0]);
         let c = a.lin_comb(1.0, &b, -2.0).unwrap();
         assert_eq!(c.to_dense(), vec![0.0, 2.0, 0.0, 1.0]);
+        let sym = CscMatrix::from_triplets(
+            2,
+            2,
+            &[(0, 0, 2.0), (0, 1, -1.0), (1, 0, -1.0), (1, 1, 3.0)],
+        )
+        .unwrap();
+        let (mut y1, mut y2) = ([0.0; 2], [0.0; 2]);
+        sym.matvec(&[1.0, 2.0], &mut y1);
+        sym.matvec_symmetric(&[1.0, 2.0], &mut y2);
+        assert_eq!(y1, y2);
         let at = a.transpose();
         assert_eq!(at.get(0, 1), 2.0);
         assert_eq!(at.get(1, 0), 0.0);

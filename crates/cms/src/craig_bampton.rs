@@ -119,29 +119,14 @@ impl CbOptions {
     }
 }
 
-/// fe-core's [`solve_modes`], retried once with a 100× looser Lanczos
-/// residual tolerance and twice the restarts when it reports
-/// [`fe_core::CoreError::NotConverged`]. The eigenvalues are Rayleigh-quotient
-/// refined, so their error is of the order of the squared residual: 10⁻⁸ on
-/// the residual still gives eigenvalues to ~10⁻¹⁶ relative; and any basis is
-/// admissible for Craig–Bampton (it only changes how fast it converges).
+/// fe-core's [`solve_modes`] (kept as the single entry point of this crate's
+/// eigen solves, so work counters and options are applied in one place).
 pub fn solve_modes_robust(
     k: &CscMatrix,
     m: &CscMatrix,
     opts: &ModalOptions,
 ) -> fe_core::Result<fe_core::modal::ModalResult> {
-    match solve_modes(k, m, opts) {
-        Err(fe_core::CoreError::NotConverged { .. }) => solve_modes(
-            k,
-            m,
-            &ModalOptions {
-                tol: opts.tol * 100.0,
-                max_restarts: opts.max_restarts * 2,
-                ..opts.clone()
-            },
-        ),
-        r => r,
-    }
+    solve_modes(k, m, opts)
 }
 
 /// Work and memory figures of one reduction.

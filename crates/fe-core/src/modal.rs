@@ -695,10 +695,10 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         // the Sturm check (one LDLᵀ) runs when the wanted count is reached
         // and again only after further pairs were locked
         let newly_locked = locked.theta.len() > locked_before;
-        if locked.theta.len() >= target && !(newly_locked || sturm.is_none()) {
+        if locked.theta.len() >= nev && !(newly_locked || sturm.is_none()) {
             // no new pair since the last (failed) check: keep searching
             extra_random = sturm_missing.min(8);
-        } else if locked.theta.len() >= target {
+        } else if locked.theta.len() >= nev {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
             lams.sort_by(f64::total_cmp);
             if !opts.sturm_check {

@@ -105,6 +105,12 @@ pub struct ModalStats {
     pub restarts: usize,
     /// Whether the dense path was used.
     pub dense: bool,
+    /// Wall time of the factorization of `K − σM` (symbolic + numeric), s.
+    pub factor_seconds: f64,
+    /// Wall time of the Sturm-sequence factorizations, s.
+    pub sturm_seconds: f64,
+    /// Wall time of everything else (Lanczos iterations, refinement), s.
+    pub iteration_seconds: f64,
 }
 
 /// Result of the Sturm-sequence check.
@@ -215,26 +221,6 @@ pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<
 /// (λ = 0) that difference is the one between 10⁻¹ Hz and 10⁻⁶ Hz.
 fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     let n = k.nrows();
-    let mut kx = vec![0.0; n];
-    let mut mx = vec![0.0; n];
-    for (phi, lam) in res.modes.iter_mut().zip(res.eigenvalues.iter_mut()) {
-        k.matvec_symmetric(phi, &mut kx);
-        m.matvec_symmetric(phi, &mut mx);
-        let mm = dot(phi, &mx);
-        if mm > 0.0 {
-            *lam = dot(phi, &kx) / mm;
-            let s = 1.0 / mm.sqrt();
-            phi.iter_mut().for_each(|v| *v *= s);
-        }
-    }
-    let mut order: Vec<usize> = (0..res.eigenvalues.len()).collect();
-    order.sort_by(|&a, &b| res.eigenvalues[a].total_cmp(&res.eigenvalues[b]));
-    res.eigenvalues = order.iter().map(|&i| res.eigenvalues[i]).collect();
-    let mut modes = std::mem::take(&mut res.modes);
-    res.modes = order
-        .iter()
-        .map(|&i| std::mem::take(&mut modes[i]))
-        .collect();
     let norm_inf = |a: &CscMatrix| -> f64 {
         let mut rows = vec![0.0f64; a.nrows()];
         for j in 0..a.ncols() {
@@ -245,29 +231,50 @@ fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
         rows.into_iter().fold(0.0, f64::max)
     };
     let (nk_inf, nm_inf) = (norm_inf(k), norm_inf(m));
-    res.residuals.clear();
-    let mut mphi: Vec<Vec<f64>> = Vec::with_capacity(res.modes.len());
-    for (phi, &lam) in res.modes.iter().zip(&res.eigenvalues) {
-        k.matvec_symmetric(phi, &mut kx);
-        m.matvec_symmetric(phi, &mut mx);
+    // one K and one M product per mode serve the Rayleigh quotient, the
+    // normalisation, the backward error and the orthogonality check
+    let mut kx = vec![0.0; n];
+    let mut entries: Vec<(f64, Vec<f64>, Vec<f64>, f64)> = Vec::with_capacity(res.modes.len());
+    for (mut phi, lam0) in std::mem::take(&mut res.modes)
+        .into_iter()
+        .zip(std::mem::take(&mut res.eigenvalues))
+    {
+        let mut mx = vec![0.0; n];
+        k.matvec_symmetric(&phi, &mut kx);
+        m.matvec_symmetric(&phi, &mut mx);
+        let mm = dot(&phi, &mx);
+        let mut lam = lam0;
+        if mm > 0.0 {
+            lam = dot(&phi, &kx) / mm;
+            let s = 1.0 / mm.sqrt();
+            phi.iter_mut().for_each(|v| *v *= s);
+            mx.iter_mut().for_each(|v| *v *= s);
+            kx.iter_mut().for_each(|v| *v *= s);
+        }
         let r: f64 = kx
             .iter()
             .zip(&mx)
             .map(|(a, b)| (a - lam * b).powi(2))
             .sum::<f64>()
             .sqrt();
-        let scale = ((nk_inf + lam.abs() * nm_inf) * norm(phi)).max(f64::MIN_POSITIVE);
-        res.residuals.push(r / scale);
-        mphi.push(mx.clone());
+        let scale = ((nk_inf + lam.abs() * nm_inf) * norm(&phi)).max(f64::MIN_POSITIVE);
+        entries.push((lam, phi, mx, r / scale));
     }
+    entries.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut worst = 0.0f64;
-    for i in 0..res.modes.len() {
+    for i in 0..entries.len() {
         for j in 0..=i {
-            let d = dot(&res.modes[i], &mphi[j]) - if i == j { 1.0 } else { 0.0 };
+            let d = dot(&entries[i].1, &entries[j].2) - if i == j { 1.0 } else { 0.0 };
             worst = worst.max(d.abs());
         }
     }
     res.orthogonality_error = worst;
+    res.residuals.clear();
+    for (lam, phi, _, r) in entries {
+        res.eigenvalues.push(lam);
+        res.modes.push(phi);
+        res.residuals.push(r);
+    }
 }
 
 /// Dense path in shift-invert form: `K − σM = L Lᵀ` (σ < 0), then the
@@ -474,6 +481,25 @@ impl Op<'_> {
     }
 }
 
+/// `X −= V (MVᵀ X)` for a block `X` of `k` columns (column-major, length
+/// `n·k`): one pass of block classical Gram–Schmidt in the M-inner product.
+fn block_project_out(mv: &Cols, v: &Cols, xb: &mut [f64], k: usize) {
+    let m = v.len();
+    if m == 0 || k == 0 {
+        return;
+    }
+    let n = v.n;
+    let mut c = vec![0.0; m * k];
+    {
+        let xm = MatRef::from_column_major_slice(xb, n, k);
+        let cm = MatMut::from_column_major_slice_mut(&mut c, m, k);
+        matmul(cm, Accum::Replace, mv.mat().transpose(), xm, 1.0, Par::Seq);
+    }
+    let cm = MatRef::from_column_major_slice(&c, m, k);
+    let xm = MatMut::from_column_major_slice_mut(xb, n, k);
+    matmul(xm, Accum::Add, v.mat(), cm, -1.0, Par::Seq);
+}
+
 /// M-orthogonalise `x` against the locked vectors and the basis (classical
 /// Gram–Schmidt, applied twice: "twice is enough", Giraud et al. 2005).
 /// Returns the M-norm of the result and its M-product.
@@ -515,11 +541,14 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
     let target = (nev + nev.div_ceil(4).max(2)).min(n);
     let ncv = (2 * target + p).max(target + 20).min(n);
 
+    let t_start = std::time::Instant::now();
     let shifted = k.lin_comb(1.0, m, -sigma)?;
     let chol = SparseCholesky::new(
         &shifted,
         "K − σM (is M positive definite? are there mechanisms?)",
     )?;
+    let factor_seconds = t_start.elapsed().as_secs_f64();
+    let mut sturm_seconds = 0.0;
     let mut op = Op {
         m,
         chol,
@@ -557,30 +586,78 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             // block solve costs far less per vector than single solves)
             let j0 = basis.v.len();
             let nb = p.min(cap - j0);
+            // candidates: pending directions, else the block-Krylov
+            // continuation W[:, j − p], else random
+            let mut xb: Vec<f64> = Vec::with_capacity(n * nb);
+            for b in 0..nb {
+                match pending.pop() {
+                    Some(x) => xb.extend_from_slice(&x),
+                    None if j0 + b >= p => xb.extend_from_slice(basis.w.col(j0 + b - p)),
+                    None => xb.extend(random_vector(&mut rng, n)),
+                }
+            }
+            let norms0: Vec<f64> = (0..nb).map(|b| norm(&xb[b * n..(b + 1) * n])).collect();
+            // block classical Gram–Schmidt against locked vectors and basis,
+            // twice, as BLAS-3 products
+            for _ in 0..2 {
+                block_project_out(&locked.mx, &locked.x, &mut xb, nb);
+                block_project_out(&basis.mv, &basis.v, &mut xb, nb);
+            }
+            let mut mxb = vec![0.0; n * nb];
+            for b in 0..nb {
+                m.matvec_symmetric(&xb[b * n..(b + 1) * n], &mut mxb[b * n..(b + 1) * n]);
+            }
+            // within the block: modified Gram–Schmidt in the M-inner product,
+            // twice, keeping M·x consistent without further sparse products
             let mut added = 0usize;
             for b in 0..nb {
-                let mut x = match pending.pop() {
-                    Some(x) => x,
-                    None if j0 + b >= p => basis.w.col(j0 + b - p).to_vec(),
-                    None => random_vector(&mut rng, n),
-                };
-                let before = norm(&x).max(f64::MIN_POSITIVE);
-                let (mut nrm, mut mx) = orthogonalize(&mut x, m, &locked, &basis);
-                if !(norm(&x) > 1e-10 * before) || !(nrm > 0.0) {
+                let (head, tail) = xb.split_at_mut(b * n);
+                let (mhead, mtail) = mxb.split_at_mut(b * n);
+                let x = &mut tail[..n];
+                let mx = &mut mtail[..n];
+                for _ in 0..2 {
+                    for a in 0..added {
+                        let xa = &head[a * n..(a + 1) * n];
+                        let ma = &mhead[a * n..(a + 1) * n];
+                        let c = dot(ma, x);
+                        for i in 0..n {
+                            x[i] -= c * xa[i];
+                            mx[i] -= c * ma[i];
+                        }
+                    }
+                }
+                let mut nrm = dot(x, mx).max(0.0).sqrt();
+                if !(norm(x) > 1e-10 * norms0[b].max(f64::MIN_POSITIVE)) || !(nrm > 0.0) {
                     // the candidate lies in the current space: take a random one
-                    x = random_vector(&mut rng, n);
-                    (nrm, mx) = orthogonalize(&mut x, m, &locked, &basis);
+                    let mut r = random_vector(&mut rng, n);
+                    let (_, mut mr) = orthogonalize(&mut r, m, &locked, &basis);
+                    for _ in 0..2 {
+                        for a in 0..added {
+                            let xa = &head[a * n..(a + 1) * n];
+                            let ma = &mhead[a * n..(a + 1) * n];
+                            let c = dot(ma, &r);
+                            for i in 0..n {
+                                r[i] -= c * xa[i];
+                                mr[i] -= c * ma[i];
+                            }
+                        }
+                    }
+                    nrm = dot(&r, &mr).max(0.0).sqrt();
                     if !(nrm > 0.0) {
                         break;
                     }
+                    x.copy_from_slice(&r);
+                    mx.copy_from_slice(&mr);
                 }
                 for (xi, mi) in x.iter_mut().zip(mx.iter_mut()) {
                     *xi /= nrm;
                     *mi /= nrm;
                 }
-                basis.v.push(&x);
-                basis.mv.push(&mx);
                 added += 1;
+            }
+            for b in 0..added {
+                basis.v.push(&xb[b * n..(b + 1) * n]);
+                basis.mv.push(&mxb[b * n..(b + 1) * n]);
             }
             if added == 0 {
                 break 'expand;
@@ -597,8 +674,20 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 row.resize(mtot, 0.0);
             }
             t.resize(mtot, vec![0.0; mtot]);
+            // one BLAS-3 product: MVᵀ · W[:, j0..j0+added]
+            let wnew =
+                MatRef::from_column_major_slice(&basis.w.data[j0 * n..(j0 + added) * n], n, added);
+            let mut cblk = Mat::<f64>::zeros(mtot, added);
+            matmul(
+                cblk.as_mut(),
+                Accum::Replace,
+                basis.mv.mat().transpose(),
+                wnew,
+                1.0,
+                Par::Seq,
+            );
             for b in 0..added {
-                let col = basis.mv.t_mul(basis.w.col(j0 + b));
+                let col: Vec<f64> = (0..mtot).map(|i| cblk[(i, b)]).collect();
                 for (i, v) in col.iter().enumerate() {
                     // column j0+b exactly; its mirror for the old rows (the
                     // new-new block gets both triangles from its columns)
@@ -708,7 +797,9 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             let top = lams[nev - 1];
             let bound = top + (1e-5 * top.abs()).max(1e-3 * sigma.abs());
             factorizations += 1;
+            let t_sturm = std::time::Instant::now();
             let count = sturm_count(k, m, bound)?;
+            sturm_seconds += t_sturm.elapsed().as_secs_f64();
             let ours = lams.iter().filter(|&&l| l < bound).count();
             sturm = Some(SturmCheck { bound, count });
             if count == ours {
@@ -755,12 +846,19 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             basis.w.push(wu.col(c));
         }
         let kb = basis.v.len();
+        let mut tk = Mat::<f64>::zeros(kb, kb);
+        if kb > 0 {
+            matmul(
+                tk.as_mut(),
+                Accum::Replace,
+                basis.mv.mat().transpose(),
+                basis.w.mat(),
+                1.0,
+                Par::Seq,
+            );
+        }
         t = (0..kb)
-            .map(|i| {
-                (0..kb)
-                    .map(|j| dot(basis.mv.col(i), basis.w.col(j)))
-                    .collect()
-            })
+            .map(|i| (0..kb).map(|j| tk[(i, j)]).collect())
             .collect();
         pending.clear();
         for _ in 0..extra_random {
@@ -804,6 +902,10 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             operator_applications: op.applications,
             restarts,
             dense: false,
+            factor_seconds,
+            sturm_seconds,
+            iteration_seconds: (t_start.elapsed().as_secs_f64() - factor_seconds - sturm_seconds)
+                .max(0.0),
         },
     })
 }

@@ -233,15 +233,23 @@ fn finish(k: &CscMatrix, m: &CscMatrix, res: &mut ModalResult) {
     let (nk_inf, nm_inf) = (norm_inf(k), norm_inf(m));
     // one K and one M product per mode serve the Rayleigh quotient, the
     // normalisation, the backward error and the orthogonality check
-    let mut kx = vec![0.0; n];
-    let mut entries: Vec<(f64, Vec<f64>, Vec<f64>, f64)> = Vec::with_capacity(res.modes.len());
-    for (mut phi, lam0) in std::mem::take(&mut res.modes)
+    let nm = res.modes.len();
+    let mut all: Vec<f64> = Vec::with_capacity(n * nm);
+    for phi in &res.modes {
+        all.extend_from_slice(phi);
+    }
+    let mut kall = vec![0.0; n * nm];
+    let mut mall = vec![0.0; n * nm];
+    k.matmat_symmetric(&all, nm, &mut kall);
+    m.matmat_symmetric(&all, nm, &mut mall);
+    let mut entries: Vec<(f64, Vec<f64>, Vec<f64>, f64)> = Vec::with_capacity(nm);
+    for (i, (mut phi, lam0)) in std::mem::take(&mut res.modes)
         .into_iter()
         .zip(std::mem::take(&mut res.eigenvalues))
+        .enumerate()
     {
-        let mut mx = vec![0.0; n];
-        k.matvec_symmetric(&phi, &mut kx);
-        m.matvec_symmetric(&phi, &mut mx);
+        let mut kx = kall[i * n..(i + 1) * n].to_vec();
+        let mut mx = mall[i * n..(i + 1) * n].to_vec();
         let mm = dot(&phi, &mx);
         let mut lam = lam0;
         if mm > 0.0 {
@@ -604,9 +612,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 block_project_out(&basis.mv, &basis.v, &mut xb, nb);
             }
             let mut mxb = vec![0.0; n * nb];
-            for b in 0..nb {
-                m.matvec_symmetric(&xb[b * n..(b + 1) * n], &mut mxb[b * n..(b + 1) * n]);
-            }
+            m.matmat_symmetric(&xb, nb, &mut mxb);
             // within the block: modified Gram–Schmidt in the M-inner product,
             // twice, keeping M·x consistent without further sparse products
             let mut added = 0usize;

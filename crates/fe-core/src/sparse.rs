@@ -236,6 +236,38 @@ impl CscMatrix {
         }
     }
 
+    /// `Y = A X` for a symmetric `A` and a block `X` of `k` columns
+    /// (column-major, `n·k` values each). The block is staged row-major so
+    /// each stored entry is loaded once for all `k` columns: several times
+    /// faster than `k` calls of [`CscMatrix::matvec_symmetric`].
+    pub fn matmat_symmetric(&self, x: &[f64], k: usize, y: &mut [f64]) {
+        let n = self.nrows;
+        if k == 1 {
+            self.matvec_symmetric(x, y);
+            return;
+        }
+        let mut xr = vec![0.0; n * k];
+        for b in 0..k {
+            for i in 0..n {
+                xr[i * k + b] = x[b * n + i];
+            }
+        }
+        let mut acc = vec![0.0; k];
+        for j in 0..self.ncols {
+            acc.iter_mut().for_each(|a| *a = 0.0);
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let v = self.values[p];
+                let row = &xr[self.row_idx[p] * k..self.row_idx[p] * k + k];
+                for (a, xv) in acc.iter_mut().zip(row) {
+                    *a += v * xv;
+                }
+            }
+            for b in 0..k {
+                y[b * n + j] = acc[b];
+            }
+        }
+    }
+
     /// `xᵀ A y`.
     pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut s = 0.0;
@@ -448,6 +480,13 @@ mod tests {
         sym.matvec(&[1.0, 2.0], &mut y1);
         sym.matvec_symmetric(&[1.0, 2.0], &mut y2);
         assert_eq!(y1, y2);
+        let xb = [1.0, 2.0, -1.0, 0.5];
+        let mut yb = [0.0; 4];
+        sym.matmat_symmetric(&xb, 2, &mut yb);
+        let mut y3 = [0.0; 2];
+        sym.matvec(&[-1.0, 0.5], &mut y3);
+        assert_eq!(&yb[..2], &y1);
+        assert_eq!(&yb[2..], &y3);
         let at = a.transpose();
         assert_eq!(at.get(0, 1), 2.0);
         assert_eq!(at.get(1, 0), 0.0);

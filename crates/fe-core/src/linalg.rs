@@ -166,6 +166,12 @@ pub fn negative_eigenvalue_count(a: &CscMatrix) -> Result<usize> {
         CholeskySymbolicParams::default(),
     )
     .map_err(|e| CoreError::Backend(format!("symbolic LDLT: {e:?}")))?;
+    inertia_with(&symbolic, a)
+}
+
+/// Number of negative pivots of an unpivoted LDLᵀ of `a` using an existing
+/// symbolic analysis of the same pattern.
+fn inertia_with(symbolic: &SymbolicCholesky<usize>, a: &CscMatrix) -> Result<usize> {
     let mut values = vec![0.0; symbolic.len_val()];
     let par = Par::Seq;
     let req = symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default());
@@ -186,7 +192,7 @@ pub fn negative_eigenvalue_count(a: &CscMatrix) -> Result<usize> {
             Default::default(),
         )
         .map_err(|e| CoreError::Backend(format!("LDLT for the Sturm count: {e:?}")))?;
-    let ldlt = LdltRef::<usize, f64>::new(&symbolic, &values);
+    let ldlt = LdltRef::<usize, f64>::new(symbolic, &values);
     let mut neg = 0usize;
     match ldlt.symbolic().raw() {
         SymbolicCholeskyRaw::Simplicial(s) => {
@@ -214,6 +220,34 @@ pub fn negative_eigenvalue_count(a: &CscMatrix) -> Result<usize> {
         }
     }
     Ok(neg)
+}
+
+impl SparseCholesky {
+    /// Sturm count of `(K, M)` below `bound` reusing this factorization's
+    /// symbolic analysis (AMD order and elimination tree) for the LDLᵀ of
+    /// `K − bound·M`, which must have the analysed pattern (it does when
+    /// this object factors `K − σM` built by the same `lin_comb`). Moves
+    /// the bound by a relative 10⁻⁹ on an exactly zero pivot, as
+    /// [`sturm_count`] does.
+    pub fn sturm_count_same_pattern(
+        &self,
+        k: &CscMatrix,
+        m: &CscMatrix,
+        bound: f64,
+    ) -> Result<usize> {
+        let mut b = bound;
+        let mut last = None;
+        for _ in 0..4 {
+            let a = k.lin_comb(1.0, m, -b)?;
+            self.check_pattern(&a)?;
+            match inertia_with(&self.symbolic, &a) {
+                Ok(c) => return Ok(c),
+                Err(e) => last = Some(e),
+            }
+            b += 1e-9 * b.abs().max(f64::MIN_POSITIVE);
+        }
+        Err(last.unwrap_or(CoreError::Backend("Sturm count failed".into())))
+    }
 }
 
 /// Sturm count of the pencil `(K, M)`: the number of eigenvalues `λ` of

@@ -35,7 +35,7 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 use crate::error::{CoreError, Result};
-use crate::linalg::{SparseCholesky, sturm_count};
+use crate::linalg::SparseCholesky;
 use crate::sparse::CscMatrix;
 
 /// Systems up to this size use the dense path by default.
@@ -804,7 +804,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             let bound = top + (1e-5 * top.abs()).max(1e-3 * sigma.abs());
             factorizations += 1;
             let t_sturm = std::time::Instant::now();
-            let count = sturm_count(k, m, bound)?;
+            let count = op.chol.sturm_count_same_pattern(k, m, bound)?;
             sturm_seconds += t_sturm.elapsed().as_secs_f64();
             let ours = lams.iter().filter(|&&l| l < bound).count();
             sturm = Some(SturmCheck { bound, count });

@@ -23,7 +23,8 @@ pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, Str
     }
 }
 
-fn fe_modal(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
+/// The case's model (`input.toml`: `input = "<file>.inp"`, `modes = N`).
+fn case_model(dir: &Path) -> Result<(FeModel, usize), String> {
     #[derive(serde::Deserialize)]
     struct Input {
         input: String,
@@ -33,7 +34,12 @@ fn fe_modal(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
     let inp: Input = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let model = FeModel::from_inp(&dir.join(&inp.input)).map_err(|e| e.to_string())?;
-    let res = model.modal(inp.modes).map_err(|e| e.to_string())?;
+    Ok((model, inp.modes))
+}
+
+fn fe_modal(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
+    let (model, modes) = case_model(dir)?;
+    let res = model.modal(modes).map_err(|e| e.to_string())?;
     Ok(res
         .frequencies_hz()
         .iter()
@@ -43,19 +49,10 @@ fn fe_modal(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
 }
 
 fn shaft_modes(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    #[derive(serde::Deserialize)]
-    struct Input {
-        input: String,
-        modes: usize,
-    }
-    let p = dir.join("input.toml");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let inp: Input = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-    let model = FeModel::from_inp(&dir.join(&inp.input)).map_err(|e| e.to_string())?;
+    let (model, modes) = case_model(dir)?;
     let (k, m) = model.assemble().map_err(|e| e.to_string())?;
-    let res =
-        fe_core::modal::solve_modes(&k, &m, &fe_core::modal::ModalOptions::with_modes(inp.modes))
-            .map_err(|e| e.to_string())?;
+    let res = fe_core::modal::solve_modes(&k, &m, &fe_core::modal::ModalOptions::with_modes(modes))
+        .map_err(|e| e.to_string())?;
     let mut out = BTreeMap::new();
     let mut counts = BTreeMap::new();
     let mut mphi = vec![0.0; m.nrows()];

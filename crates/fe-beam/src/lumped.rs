@@ -134,15 +134,7 @@ impl SpringDamper {
         k: [[f64; 6]; 6],
         c: Option<[[f64; 6]; 6]>,
     ) -> Result<Self, BeamError> {
-        validate_6x6(&k, "stiffness")?;
-        if let Some(c) = &c {
-            validate_6x6(c, "damping")?;
-        }
-        Ok(SpringDamper {
-            nodes: vec![a, b],
-            k,
-            c,
-        })
+        Self::with_nodes(vec![a, b], k, c)
     }
 
     /// From node `a` to ground.
@@ -151,15 +143,19 @@ impl SpringDamper {
         k: [[f64; 6]; 6],
         c: Option<[[f64; 6]; 6]>,
     ) -> Result<Self, BeamError> {
+        Self::with_nodes(vec![a], k, c)
+    }
+
+    fn with_nodes(
+        nodes: Vec<usize>,
+        k: [[f64; 6]; 6],
+        c: Option<[[f64; 6]; 6]>,
+    ) -> Result<Self, BeamError> {
         validate_6x6(&k, "stiffness")?;
         if let Some(c) = &c {
             validate_6x6(c, "damping")?;
         }
-        Ok(SpringDamper {
-            nodes: vec![a],
-            k,
-            c,
-        })
+        Ok(SpringDamper { nodes, k, c })
     }
 
     /// A diagonal 6×6 from three translational and three rotational values.

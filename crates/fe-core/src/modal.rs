@@ -41,6 +41,13 @@ use crate::sparse::CscMatrix;
 /// Systems up to this size use the dense path by default.
 pub const DENSE_LIMIT: usize = 400;
 
+/// Restarts without progress on a Sturm-count gap before giving up on it.
+const STURM_PATIENCE: usize = 8;
+
+/// Largest system for which a persistent Sturm-count gap falls back to the
+/// dense solver instead of returning [`CoreError::MissedModes`].
+pub const DENSE_FALLBACK_LIMIT: usize = 3000;
+
 /// Options of [`solve_modes`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalOptions {
@@ -583,6 +590,8 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
     let mut sturm: Option<SturmCheck> = None;
     let mut worst_residual = f64::INFINITY;
     let mut sturm_missing = 0usize;
+    // (pairs found below the Sturm bound, restart) when a mismatch was first seen
+    let mut mismatch: Option<(usize, usize)> = None;
 
     loop {
         // --- expand the basis (block Krylov of block size p, with full
@@ -817,7 +826,22 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                      eigenvalues found: K or M is not symmetric positive (semi-)definite"
                 )));
             }
-            if restarts >= opts.max_restarts {
+            // a persistent gap: the block Krylov space keeps missing a copy
+            // of a repeated eigenvalue. Small systems fall back to the dense
+            // solver (exact inertia by construction); large ones report it.
+            if mismatch.is_none_or(|(o, _)| o != ours) {
+                mismatch = Some((ours, restarts));
+            }
+            let stuck = mismatch.is_some_and(|(_, since)| restarts >= since + STURM_PATIENCE);
+            if stuck || restarts >= opts.max_restarts {
+                if n <= DENSE_FALLBACK_LIMIT {
+                    let mut d = dense_modes(k, m, nev, Some(sigma))?;
+                    d.stats.factorizations += factorizations;
+                    d.stats.operator_applications = op.applications;
+                    d.stats.restarts = restarts;
+                    d.stats.dense = true;
+                    return Ok(d);
+                }
                 return Err(CoreError::MissedModes {
                     expected: count,
                     found: ours,

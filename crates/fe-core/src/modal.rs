@@ -801,7 +801,7 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         let newly_locked = locked.theta.len() > locked_before;
         if locked.theta.len() >= nev && !(newly_locked || sturm.is_none()) {
             // no new pair since the last (failed) check: keep searching
-            extra_random = sturm_missing.min(8);
+            extra_random = sturm_missing.max(p).min(8);
         } else if locked.theta.len() >= nev {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
             lams.sort_by(f64::total_cmp);
@@ -849,9 +849,11 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 });
             }
             // modes are missing (repeated eigenvalues whose further copies
-            // the block Krylov space lacks): widen the search with random vectors
+            // the block Krylov space lacks): widen the search with a whole
+            // block of random vectors (one per missing mode was too few: a
+            // copy of a double eigenvalue of a frame stayed hidden)
             sturm_missing = count - ours;
-            extra_random = sturm_missing.min(8);
+            extra_random = sturm_missing.max(p).min(8);
         }
         if restarts >= opts.max_restarts {
             return Err(CoreError::NotConverged {

@@ -800,8 +800,25 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
         // and again only after further pairs were locked
         let newly_locked = locked.theta.len() > locked_before;
         if locked.theta.len() >= nev && !(newly_locked || sturm.is_none()) {
-            // no new pair since the last (failed) check: keep searching
+            // no new pair since the last (failed) check: keep searching,
+            // within the same patience as after a check
             extra_random = sturm_missing.max(p).min(8);
+            if let (Some((ours, since)), Some(sc)) = (mismatch, sturm.as_ref())
+                && (restarts >= since + STURM_PATIENCE || restarts >= opts.max_restarts)
+            {
+                if n <= DENSE_FALLBACK_LIMIT {
+                    let mut d = dense_modes(k, m, nev, Some(sigma))?;
+                    d.stats.factorizations += factorizations;
+                    d.stats.operator_applications = op.applications;
+                    d.stats.restarts = restarts;
+                    return Ok(d);
+                }
+                return Err(CoreError::MissedModes {
+                    expected: sc.count,
+                    found: ours,
+                    bound_hz: sc.bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                });
+            }
         } else if locked.theta.len() >= nev {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
             lams.sort_by(f64::total_cmp);

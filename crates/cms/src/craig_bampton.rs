@@ -119,16 +119,6 @@ impl CbOptions {
     }
 }
 
-/// fe-core's [`solve_modes`] (kept as the single entry point of this crate's
-/// eigen solves, so work counters and options are applied in one place).
-pub fn solve_modes_robust(
-    k: &CscMatrix,
-    m: &CscMatrix,
-    opts: &ModalOptions,
-) -> fe_core::Result<fe_core::modal::ModalResult> {
-    solve_modes(k, m, opts)
-}
-
 /// Work and memory figures of one reduction.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReductionStats {
@@ -304,11 +294,11 @@ impl CraigBampton {
             // the Sturm check report one more mode below the bound; any basis
             // of the cluster is a valid CB basis, so solve for the whole
             // cluster once and keep the lowest nk.
-            let res = match solve_modes_robust(&kii, &mii, &mo) {
+            let res = match solve_modes(&kii, &mii, &mo) {
                 Err(fe_core::CoreError::MissedModes { expected, .. })
                     if expected > nk && expected <= nk + 8 && expected <= ni =>
                 {
-                    solve_modes_robust(
+                    solve_modes(
                         &kii,
                         &mii,
                         &ModalOptions {

@@ -9,7 +9,7 @@ use fe_core::linalg::static_solve;
 use fe_core::modal::{ModalOptions, solve_modes};
 use fe_core::{CscMatrix, Substructure};
 
-use crate::craig_bampton::{CbOptions, CraigBampton, solve_modes_robust};
+use crate::craig_bampton::{CbOptions, CraigBampton};
 use crate::error::{CmsError, Result};
 
 /// Result of [`convergence_study`].
@@ -68,7 +68,7 @@ pub fn convergence_study(
     let kept = keep(n, fixed);
     let kf = k.submatrix(&kept, &kept);
     let mf = m.submatrix(&kept, &kept);
-    let full = solve_modes_robust(&kf, &mf, &ModalOptions::with_modes(n_freq))
+    let full = solve_modes(&kf, &mf, &ModalOptions::with_modes(n_freq))
         .map_err(CmsError::core("full model modes"))?;
     let full_hz = full.frequencies_hz();
     let mut study = Study {

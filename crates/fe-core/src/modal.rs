@@ -496,6 +496,22 @@ impl Op<'_> {
     }
 }
 
+/// Modified Gram–Schmidt of `x` against the M-orthonormal block `xs`
+/// (column-major, with its M-products `mxs`), twice; `mx` (= M x) is
+/// updated by the same combinations, so no sparse product is needed.
+fn mgs_against(x: &mut [f64], mx: &mut [f64], xs: &[f64], mxs: &[f64]) {
+    let n = x.len();
+    for _ in 0..2 {
+        for (xa, ma) in xs.chunks_exact(n).zip(mxs.chunks_exact(n)) {
+            let c = dot(ma, x);
+            for i in 0..n {
+                x[i] -= c * xa[i];
+                mx[i] -= c * ma[i];
+            }
+        }
+    }
+}
+
 /// `X −= V (MVᵀ X)` for a block `X` of `k` columns (column-major, length
 /// `n·k`): one pass of block classical Gram–Schmidt in the M-inner product.
 fn block_project_out(mv: &Cols, v: &Cols, xb: &mut [f64], k: usize) {
@@ -630,33 +646,13 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
                 let (mhead, mtail) = mxb.split_at_mut(b * n);
                 let x = &mut tail[..n];
                 let mx = &mut mtail[..n];
-                for _ in 0..2 {
-                    for a in 0..added {
-                        let xa = &head[a * n..(a + 1) * n];
-                        let ma = &mhead[a * n..(a + 1) * n];
-                        let c = dot(ma, x);
-                        for i in 0..n {
-                            x[i] -= c * xa[i];
-                            mx[i] -= c * ma[i];
-                        }
-                    }
-                }
+                mgs_against(x, mx, &head[..added * n], &mhead[..added * n]);
                 let mut nrm = dot(x, mx).max(0.0).sqrt();
                 if !(norm(x) > 1e-10 * norms0[b].max(f64::MIN_POSITIVE)) || !(nrm > 0.0) {
                     // the candidate lies in the current space: take a random one
                     let mut r = random_vector(&mut rng, n);
                     let (_, mut mr) = orthogonalize(&mut r, m, &locked, &basis);
-                    for _ in 0..2 {
-                        for a in 0..added {
-                            let xa = &head[a * n..(a + 1) * n];
-                            let ma = &mhead[a * n..(a + 1) * n];
-                            let c = dot(ma, &r);
-                            for i in 0..n {
-                                r[i] -= c * xa[i];
-                                mr[i] -= c * ma[i];
-                            }
-                        }
-                    }
+                    mgs_against(&mut r, &mut mr, &head[..added * n], &mhead[..added * n]);
                     nrm = dot(&r, &mr).max(0.0).sqrt();
                     if !(nrm > 0.0) {
                         break;
@@ -806,18 +802,8 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             if let (Some((ours, since)), Some(sc)) = (mismatch, sturm.as_ref())
                 && (restarts >= since + STURM_PATIENCE || restarts >= opts.max_restarts)
             {
-                if n <= DENSE_FALLBACK_LIMIT {
-                    let mut d = dense_modes(k, m, nev, Some(sigma))?;
-                    d.stats.factorizations += factorizations;
-                    d.stats.operator_applications = op.applications;
-                    d.stats.restarts = restarts;
-                    return Ok(d);
-                }
-                return Err(CoreError::MissedModes {
-                    expected: sc.count,
-                    found: ours,
-                    bound_hz: sc.bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-                });
+                let work = (factorizations, op.applications, restarts);
+                return sturm_gap_exit(k, m, nev, sigma, sc, ours, work);
             }
         } else if locked.theta.len() >= nev {
             let mut lams: Vec<f64> = locked.theta.iter().map(|th| sigma + 1.0 / th).collect();
@@ -851,19 +837,9 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             }
             let stuck = mismatch.is_some_and(|(_, since)| restarts >= since + STURM_PATIENCE);
             if stuck || restarts >= opts.max_restarts {
-                if n <= DENSE_FALLBACK_LIMIT {
-                    let mut d = dense_modes(k, m, nev, Some(sigma))?;
-                    d.stats.factorizations += factorizations;
-                    d.stats.operator_applications = op.applications;
-                    d.stats.restarts = restarts;
-                    d.stats.dense = true;
-                    return Ok(d);
-                }
-                return Err(CoreError::MissedModes {
-                    expected: count,
-                    found: ours,
-                    bound_hz: bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-                });
+                let work = (factorizations, op.applications, restarts);
+                let sc = SturmCheck { bound, count };
+                return sturm_gap_exit(k, m, nev, sigma, &sc, ours, work);
             }
             // modes are missing (repeated eigenvalues whose further copies
             // the block Krylov space lacks): widen the search with a whole
@@ -956,6 +932,33 @@ fn lanczos_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<Mo
             iteration_seconds: (t_start.elapsed().as_secs_f64() - factor_seconds - sturm_seconds)
                 .max(0.0),
         },
+    })
+}
+
+/// End of a persistent Sturm-count gap: the dense solver for systems up to
+/// [`DENSE_FALLBACK_LIMIT`] (exact inertia by construction), otherwise
+/// [`CoreError::MissedModes`]. `work` = (factorizations, operator
+/// applications, restarts) spent by the Lanczos attempt.
+fn sturm_gap_exit(
+    k: &CscMatrix,
+    m: &CscMatrix,
+    nev: usize,
+    sigma: f64,
+    sc: &SturmCheck,
+    found: usize,
+    work: (usize, usize, usize),
+) -> Result<ModalResult> {
+    if k.nrows() <= DENSE_FALLBACK_LIMIT {
+        let mut d = dense_modes(k, m, nev, Some(sigma))?;
+        d.stats.factorizations += work.0;
+        d.stats.operator_applications = work.1;
+        d.stats.restarts = work.2;
+        return Ok(d);
+    }
+    Err(CoreError::MissedModes {
+        expected: sc.count,
+        found,
+        bound_hz: sc.bound.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
     })
 }
 

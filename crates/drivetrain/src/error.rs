@@ -17,6 +17,9 @@ pub enum DrivetrainError {
     /// Core (assembly, solver) problem.
     #[error(transparent)]
     Core(#[from] fe_core::CoreError),
+    /// An invalid model description (carries `file:line` where known).
+    #[error("{0}")]
+    Config(String),
     /// A model-level problem.
     #[error("{0}")]
     Model(String),

@@ -10,8 +10,11 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod config;
 pub mod error;
 pub mod fe_model;
+pub mod modal;
+pub mod model;
 pub mod validation;
 pub mod validation_cms;
 

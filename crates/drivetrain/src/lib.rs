@@ -15,6 +15,8 @@ pub mod error;
 pub mod fe_model;
 pub mod modal;
 pub mod model;
+pub mod output;
+pub mod simulate;
 pub mod validation;
 pub mod validation_cms;
 

@@ -6,8 +6,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 use drivetrain::FeModel;
+use drivetrain::config::{LoadedConfig, PAPER_1P5MW_TOML};
+use drivetrain::model::{Drivetrain, ModelKind};
+use drivetrain::simulate::{ExcitationSet, SimOptions};
 
 #[derive(Parser)]
 #[command(
@@ -20,8 +23,104 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ModelArg {
+    /// The Craig–Bampton reduced model.
+    Reduced,
+    /// The full FE model.
+    Full,
+    /// Both, with the MAC pairing (modal only).
+    Both,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// The main job of the built-in (or given) model: modal analysis of the
+    /// reduced model and a short simulation under all excitations, with
+    /// time series, spectra, plots and summaries written to a folder.
+    Run {
+        /// Model description (TOML); default: the built-in 1.5 MW drive train.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Output folder (written whole or not at all).
+        #[arg(long, default_value = "flexdrive-out")]
+        out: PathBuf,
+        /// Simulated time (s).
+        #[arg(long, default_value_t = 5.0)]
+        duration: f64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Print or check a model description.
+    Config {
+        /// Print the built-in description (with its comments) on stdout.
+        #[arg(long)]
+        print_default: bool,
+        /// Check this description and print it back without comments.
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// Natural frequencies of the drive train.
+    Modal {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Which model.
+        #[arg(long, value_enum, default_value = "reduced")]
+        model: ModelArg,
+        /// Number of modes.
+        #[arg(long, default_value_t = 12)]
+        modes: usize,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Speeds, ratios, mesh frequencies and mesh stiffness of the gear train.
+    Gears {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Rotor speed (rpm); default: the rated speed.
+        #[arg(long)]
+        rpm: Option<f64>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time-domain simulation under the chosen excitations.
+    Simulate {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Excitations: any of tvms,wt,ws,ts,pitch,surge,heave, or all.
+        #[arg(long, default_value = "all")]
+        excitation: String,
+        /// Simulated time (s); default: the description's.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Time step (s); default: the description's.
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Rotor speed (rpm); default: the rated speed.
+        #[arg(long)]
+        rpm: Option<f64>,
+        /// Which model.
+        #[arg(long, value_enum, default_value = "reduced")]
+        model: ModelArg,
+        /// Turbulence seed; default: the description's.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder for time series, spectra and plots.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print exactly one JSON object (the summary) on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Natural frequencies of an Abaqus/CalculiX-style `.inp` model (beams and shells).
     FeModal {
         /// The input file.
@@ -57,6 +156,73 @@ fn run(cli: Cli) -> Result<()> {
             json,
             vtk,
         } => fe_modal(file, modes, json, vtk),
+        Command::Run {
+            config,
+            out,
+            duration,
+            quiet,
+        } => run_main_job(config, out, duration, quiet),
+        Command::Config {
+            print_default,
+            config,
+        } => {
+            if print_default {
+                print!("{PAPER_1P5MW_TOML}");
+                return Ok(());
+            }
+            let Some(p) = config else {
+                bail!("give --print-default or --config FILE");
+            };
+            let c = LoadedConfig::load(Some(&p))?;
+            print!("{}", c.model.to_toml()?);
+            Ok(())
+        }
+        Command::Modal {
+            config,
+            model,
+            modes,
+            json,
+        } => modal_cmd(config, model, modes, json),
+        Command::Gears { config, rpm, json } => gears_cmd(config, rpm, json),
+        Command::Simulate {
+            config,
+            excitation,
+            duration,
+            dt,
+            rpm,
+            model,
+            seed,
+            out,
+            json,
+            quiet,
+        } => {
+            let kind = match model {
+                ModelArg::Reduced => ModelKind::Reduced,
+                ModelArg::Full => ModelKind::Full,
+                ModelArg::Both => {
+                    bail!("--model both is for `modal`; simulate one model at a time")
+                }
+            };
+            let cfg = LoadedConfig::load(config.as_deref())?;
+            let ex = ExcitationSet::parse(&excitation)?;
+            let mut o = SimOptions::from_config(&cfg.model, ex);
+            if let Some(v) = duration {
+                o.duration_s = v;
+            }
+            if let Some(v) = dt {
+                o.dt_s = v;
+            }
+            if let Some(v) = rpm {
+                o.rpm = v;
+            }
+            if let Some(v) = seed {
+                o.seed = v;
+            }
+            if o.skip_s >= o.duration_s {
+                o.skip_s = 0.2 * o.duration_s;
+            }
+            simulate_cmd(&cfg, kind, &o, out.as_deref(), json, quiet).map(|_| ())
+        }
     }
 }
 
@@ -140,5 +306,279 @@ fn write_modes_vtk(
     let path = dir.join("modes.vtu");
     fe_io::write_vtu(&model.mesh, &fields, &path)?;
     eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+fn kind_name(k: ModelKind) -> &'static str {
+    k.name()
+}
+
+fn modal_cmd(config: Option<PathBuf>, model: ModelArg, modes: usize, json: bool) -> Result<()> {
+    use drivetrain::modal::{mac_pairing, modal};
+    if modes == 0 {
+        bail!("--modes must be at least 1");
+    }
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let dt = Drivetrain::build(&cfg)?;
+    let kinds: Vec<ModelKind> = match model {
+        ModelArg::Reduced => vec![ModelKind::Reduced],
+        ModelArg::Full => vec![ModelKind::Full],
+        ModelArg::Both => vec![ModelKind::Reduced, ModelKind::Full],
+    };
+    let mut results = Vec::new();
+    for k in &kinds {
+        let lm = dt.model(*k)?;
+        let a = modal(&lm, modes)?;
+        results.push((lm.build_seconds, a));
+    }
+    let pairs = if results.len() == 2 {
+        Some(mac_pairing(&results[0].1, &results[1].1)?)
+    } else {
+        None
+    };
+    if json {
+        let first = &results[0].1;
+        let mut out = serde_json::json!({
+            "model": kind_name(first.kind),
+            "dofs": first.dofs,
+            "frequencies_hz": first.frequencies_hz,
+        });
+        if results.len() == 2 {
+            let full = &results[1].1;
+            out["full"] =
+                serde_json::json!({"dofs": full.dofs, "frequencies_hz": full.frequencies_hz});
+            out["mac_pairing"] = serde_json::to_value(&pairs)?;
+        }
+        println!("{out}");
+        return Ok(());
+    }
+    for (build, a) in &results {
+        println!(
+            "{} model: {} coordinates (built in {build:.2} s, eigen solve {:.2} s)",
+            kind_name(a.kind),
+            a.dofs,
+            a.seconds
+        );
+    }
+    match &pairs {
+        None => {
+            println!("{:>5} {:>14}", "mode", "frequency (Hz)");
+            for (i, f) in results[0].1.frequencies_hz.iter().enumerate() {
+                println!("{:>5} {:>14.3}", i + 1, f);
+            }
+        }
+        Some(p) => {
+            println!(
+                "{:>5} {:>13} {:>10} {:>11} {:>8}",
+                "mode", "reduced (Hz)", "full mode", "full (Hz)", "MAC"
+            );
+            for q in p {
+                println!(
+                    "{:>5} {:>13.3} {:>10} {:>11.3} {:>8.5}   ({:+.3} %)",
+                    q.mode_a,
+                    q.frequency_a_hz,
+                    q.mode_b,
+                    q.frequency_b_hz,
+                    q.mac,
+                    100.0 * q.relative_difference
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn gears_cmd(config: Option<PathBuf>, rpm: Option<f64>, json: bool) -> Result<()> {
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let dt = Drivetrain::build(&cfg)?;
+    let rpm = rpm.unwrap_or(cfg.model.turbine.rated_rotor_speed_rpm);
+    if !(rpm > 0.0 && rpm.is_finite()) {
+        bail!("--rpm must be > 0, got {rpm}");
+    }
+    let s = dt
+        .gearbox
+        .train()
+        .speeds_at_rpm(rpm)
+        .map_err(|e| anyhow::anyhow!("gears: {e}"))?;
+    let p = &s.planetary;
+    let to_rpm = |x: f64| x * 60.0;
+    let speeds = serde_json::json!({
+        "carrier": to_rpm(p.carrier), "sun": to_rpm(p.sun), "planet_absolute": to_rpm(p.planet),
+        "planet_relative_to_carrier": to_rpm(p.planet_relative),
+        "intermediate": to_rpm(s.shaft_speeds[0]), "high_speed": to_rpm(s.shaft_speeds[1]),
+    });
+    let ratios = serde_json::json!({
+        "planetary": (p.sun / p.carrier).abs(),
+        "stage_1_2": (s.shaft_speeds[0] / p.sun).abs(),
+        "stage_3_4": (s.shaft_speeds[1] / s.shaft_speeds[0]).abs(),
+        "overall": s.overall_ratio,
+    });
+    let mf = serde_json::json!({
+        "planetary_fp": p.mesh_frequency, "gear1_gear2_fe12": s.stage_mesh_frequencies[0],
+        "gear3_gear4_fe34": s.stage_mesh_frequencies[1], "rotor_fn": p.carrier,
+    });
+    let meshes: Vec<serde_json::Value> = dt
+        .mesh_info
+        .iter()
+        .map(|m| serde_json::json!({"mesh": m.name, "mean_n_per_m": m.mean_k, "min_n_per_m": m.min_max_k.0, "max_n_per_m": m.min_max_k.1}))
+        .collect();
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"rpm": rpm, "speeds_rpm": speeds, "ratios": ratios, "mesh_frequencies_hz": mf, "mesh_stiffness": meshes})
+        );
+        return Ok(());
+    }
+    println!("rotor speed {rpm} rpm");
+    println!(
+        "speeds (rpm): carrier {:.3}, sun {:.3}, planet {:.3} (relative to carrier {:.3}), intermediate {:.3}, high-speed {:.3}",
+        to_rpm(p.carrier),
+        to_rpm(p.sun),
+        to_rpm(p.planet),
+        to_rpm(p.planet_relative),
+        to_rpm(s.shaft_speeds[0]),
+        to_rpm(s.shaft_speeds[1])
+    );
+    println!(
+        "ratios: planetary {:.4}, stage 1-2 {:.4}, stage 3-4 {:.4}, overall {:.4}",
+        (p.sun / p.carrier).abs(),
+        (s.shaft_speeds[0] / p.sun).abs(),
+        (s.shaft_speeds[1] / s.shaft_speeds[0]).abs(),
+        s.overall_ratio
+    );
+    println!(
+        "mesh frequencies (Hz): f_p {:.4}, f_e12 {:.4}, f_e34 {:.4}; rotor f_n {:.4}",
+        p.mesh_frequency, s.stage_mesh_frequencies[0], s.stage_mesh_frequencies[1], p.carrier
+    );
+    println!(
+        "{:<14} {:>12} {:>12} {:>12}  (N/m)",
+        "mesh", "mean", "min", "max"
+    );
+    for m in &dt.mesh_info {
+        println!(
+            "{:<14} {:>12.4e} {:>12.4e} {:>12.4e}",
+            m.name, m.mean_k, m.min_max_k.0, m.min_max_k.1
+        );
+    }
+    Ok(())
+}
+
+fn simulate_cmd(
+    cfg: &LoadedConfig,
+    kind: ModelKind,
+    o: &SimOptions,
+    out: Option<&std::path::Path>,
+    json: bool,
+    quiet: bool,
+) -> Result<serde_json::Value> {
+    let dt = Drivetrain::build(cfg)?;
+    o.validate(&dt)?;
+    // refuse a bad output folder before computing
+    let dir = match out {
+        Some(p) => Some(drivetrain::output::OutputDir::create(p)?),
+        None => None,
+    };
+    let model = dt.model(kind)?;
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message(format!(
+            "simulating {} s ({})",
+            o.duration_s,
+            kind_name(kind)
+        ));
+        b
+    };
+    let r = drivetrain::simulate::simulate(&dt, &model, o, &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    let sums = drivetrain::output::summaries(&r, o.skip_s)?;
+    let mut channels = serde_json::Map::new();
+    for c in &sums {
+        channels.insert(c.name.clone(), serde_json::to_value(&c.summary)?);
+    }
+    let summary = serde_json::json!({
+        "model": kind_name(kind),
+        "dofs": r.dofs,
+        "excitation": o.excitation.label(),
+        "rpm": o.rpm,
+        "dt_s": o.dt_s,
+        "duration_s": o.duration_s,
+        "steps": r.steps,
+        "output_interval_s": r.dt_out,
+        "skipped_transient_s": o.skip_s,
+        "mean_aero_torque_n_m": r.mean_torque_n_m,
+        "wall_seconds": r.seconds,
+        "model_build_seconds": model.build_seconds,
+        "warnings": r.warnings,
+        "channels": channels,
+    });
+    if let Some(d) = dir {
+        drivetrain::output::write_run(&d, &r, o.skip_s, &summary)?;
+        let p = d.finish()?;
+        if !json && !quiet {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    if json {
+        println!("{summary}");
+    } else {
+        println!(
+            "{} model, {} coordinates, {} steps of {} s in {:.2} s ({:.1}x real time); excitation {}",
+            kind_name(kind),
+            r.dofs,
+            r.steps,
+            o.dt_s,
+            r.seconds,
+            o.duration_s / r.seconds.max(1e-12),
+            o.excitation.label()
+        );
+        println!(
+            "{:<28} {:>13} {:>13}  largest lines (Hz: amplitude)",
+            "channel", "mean", "amplitude"
+        );
+        for c in sums.iter().filter(|c| {
+            c.name.starts_with("gear4") || c.name.starts_with("sun.") || c.name.starts_with("mesh.")
+        }) {
+            let lines: Vec<String> = c
+                .summary
+                .lines
+                .iter()
+                .take(3)
+                .map(|l| format!("{:.2}: {:.3e}", l.frequency_hz, l.amplitude))
+                .collect();
+            println!(
+                "{:<28} {:>13.5e} {:>13.5e}  {}",
+                c.name,
+                c.summary.mean,
+                c.summary.amplitude,
+                lines.join(", ")
+            );
+        }
+    }
+    Ok(summary)
+}
+
+fn run_main_job(config: Option<PathBuf>, out: PathBuf, duration: f64, quiet: bool) -> Result<()> {
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let mut o = SimOptions::from_config(&cfg.model, ExcitationSet::ALL);
+    o.duration_s = duration;
+    if o.skip_s >= o.duration_s {
+        o.skip_s = 0.2 * o.duration_s;
+    }
+    println!("== modal analysis (reduced model) ==");
+    modal_cmd(config.clone(), ModelArg::Reduced, 12, false)?;
+    println!();
+    println!(
+        "== simulation: all excitations, {} s at {} rpm ==",
+        o.duration_s, o.rpm
+    );
+    simulate_cmd(&cfg, ModelKind::Reduced, &o, Some(&out), false, quiet)?;
     Ok(())
 }

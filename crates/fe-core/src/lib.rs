@@ -36,6 +36,7 @@ pub mod modal;
 pub mod output;
 #[cfg(feature = "plot")]
 pub mod plot;
+pub mod signal;
 pub mod sparse;
 pub mod substructure;
 #[cfg(feature = "test-support")]

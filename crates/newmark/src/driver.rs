@@ -333,9 +333,19 @@ pub fn simulate(
 /// One pass: a NaN/∞ anywhere makes the running sum non-finite; the max of
 /// `|u|` is taken in the same pass. The slow search runs only on failure.
 fn check_state(u: &[f64], v: &[f64], a: &[f64], step: usize, time: f64, limit: f64) -> Result<()> {
-    let mut sum = 0.0;
-    let mut umax = 0.0f64;
-    for i in 0..u.len() {
+    // four independent accumulators so that the loop vectorizes
+    let mut acc = [0.0f64; 4];
+    let mut mx = [0.0f64; 4];
+    let n4 = u.len() / 4 * 4;
+    for i in (0..n4).step_by(4) {
+        for k in 0..4 {
+            acc[k] += u[i + k] + v[i + k] + a[i + k];
+            mx[k] = mx[k].max(u[i + k].abs());
+        }
+    }
+    let mut sum = acc[0] + acc[1] + acc[2] + acc[3];
+    let mut umax = mx[0].max(mx[1]).max(mx[2]).max(mx[3]);
+    for i in n4..u.len() {
         sum += u[i] + v[i] + a[i];
         umax = umax.max(u[i].abs());
     }

@@ -1,0 +1,240 @@
+//! Post-processing and output of a simulation: channel summaries (mean,
+//! amplitude after the start-up transient, largest spectral lines), the
+//! time-series and spectrum CSV files, and the plots of gear 4 θz.
+//!
+//! Output folders are written whole or not at all: everything goes into a
+//! temporary sibling folder that is renamed onto the target at the end
+//! ([`OutputDir`]); on an error the temporary folder is removed.
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use fe_core::signal::{ChannelSummary, Spectrum, Window, amplitude_spectrum, summarize};
+use serde::Serialize;
+
+use crate::error::DrivetrainError;
+use crate::simulate::SimResult;
+
+type Res<T> = Result<T, DrivetrainError>;
+
+/// Number of spectral lines kept per channel in summaries.
+pub const LINES_PER_CHANNEL: usize = 5;
+/// Minimum separation of reported lines (Hz).
+pub const LINE_SEPARATION_HZ: f64 = 0.5;
+
+/// The summary of one channel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Channel {
+    /// Channel name.
+    pub name: String,
+    /// Statistics and lines.
+    #[serde(flatten)]
+    pub summary: ChannelSummary,
+}
+
+/// Summaries of every channel of a run, skipping `skip_s` seconds.
+pub fn summaries(r: &SimResult, skip_s: f64) -> Res<Vec<Channel>> {
+    r.names
+        .iter()
+        .zip(&r.channels)
+        .map(|(name, x)| {
+            let summary = summarize(x, r.dt_out, skip_s, LINES_PER_CHANNEL, LINE_SEPARATION_HZ)
+                .map_err(|e| DrivetrainError::Model(format!("channel {name}: {e}")))?;
+            Ok(Channel {
+                name: name.clone(),
+                summary,
+            })
+        })
+        .collect()
+}
+
+/// Hann amplitude spectrum of a channel after `skip_s` (mean removed).
+pub fn channel_spectrum(r: &SimResult, name: &str, skip_s: f64) -> Res<Spectrum> {
+    let x = r
+        .channel(name)
+        .ok_or_else(|| DrivetrainError::Model(format!("no channel {name}")))?;
+    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let y = x.get(k0..).unwrap_or(&[]);
+    amplitude_spectrum(y, r.dt_out, Window::Hann, true)
+        .map_err(|e| DrivetrainError::Model(format!("spectrum of {name}: {e}")))
+}
+
+/// A folder that appears only when complete.
+#[derive(Debug)]
+pub struct OutputDir {
+    target: PathBuf,
+    tmp: PathBuf,
+    done: bool,
+}
+
+impl OutputDir {
+    /// Start writing `target` (created in a temporary sibling folder).
+    pub fn create(target: &Path) -> Res<Self> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .ok_or_else(|| {
+                DrivetrainError::Config(format!("--out {}: not a folder name", target.display()))
+            })?;
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        if !parent.is_dir() {
+            return Err(DrivetrainError::Config(format!(
+                "--out {}: the parent folder {} does not exist",
+                target.display(),
+                parent.display()
+            )));
+        }
+        if target.exists() && !target.is_dir() {
+            return Err(DrivetrainError::Config(format!(
+                "--out {}: exists and is not a folder",
+                target.display()
+            )));
+        }
+        let tmp = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        if tmp.exists() {
+            std::fs::remove_dir_all(&tmp).map_err(|e| io_err(&tmp, e))?;
+        }
+        std::fs::create_dir_all(&tmp).map_err(|e| io_err(&tmp, e))?;
+        Ok(OutputDir {
+            target: target.to_path_buf(),
+            tmp,
+            done: false,
+        })
+    }
+
+    /// Path of a file inside the folder being written.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.tmp.join(name)
+    }
+
+    /// Move the finished folder onto the target (replacing an old one).
+    pub fn finish(mut self) -> Res<PathBuf> {
+        if self.target.exists() {
+            std::fs::remove_dir_all(&self.target).map_err(|e| io_err(&self.target, e))?;
+        }
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| io_err(&self.target, e))?;
+        self.done = true;
+        Ok(self.target.clone())
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+fn io_err(p: &Path, e: std::io::Error) -> DrivetrainError {
+    DrivetrainError::Config(format!("{}: {e}", p.display()))
+}
+
+fn write_text(path: &Path, s: &str) -> Res<()> {
+    fe_core::output::write_atomic(path, s.as_bytes()).map_err(DrivetrainError::from)
+}
+
+fn push_num(s: &mut String, v: f64) {
+    // shortest round trip is exact; 9 significant digits are plenty for plots
+    // and spectra and three times faster to write for long records
+    let _ = write!(s, "{v:.9e}");
+}
+
+/// Write `timeseries.csv`, `spectra.csv`, `summary.json` and the plots of
+/// gear 4 θz (`gear4_theta_z.{png,svg}`, `gear4_theta_z_spectrum.{png,svg}`)
+/// into `dir`. `summary` is the JSON object to store.
+pub fn write_run(
+    dir: &OutputDir,
+    r: &SimResult,
+    skip_s: f64,
+    summary: &serde_json::Value,
+) -> Res<()> {
+    // time series
+    let mut s = String::with_capacity(r.times.len() * (r.names.len() + 1) * 17);
+    s.push_str("time_s");
+    for n in &r.names {
+        s.push(',');
+        s.push_str(n);
+    }
+    s.push('\n');
+    for (k, t) in r.times.iter().enumerate() {
+        push_num(&mut s, *t);
+        for c in &r.channels {
+            s.push(',');
+            push_num(&mut s, c[k]);
+        }
+        s.push('\n');
+    }
+    write_text(&dir.file("timeseries.csv"), &s)?;
+    // spectra
+    let spectra: Vec<Spectrum> = r
+        .names
+        .iter()
+        .map(|n| channel_spectrum(r, n, skip_s))
+        .collect::<Res<_>>()?;
+    let mut s = String::new();
+    s.push_str("frequency_hz");
+    for n in &r.names {
+        s.push(',');
+        s.push_str(n);
+    }
+    s.push('\n');
+    if let Some(first) = spectra.first() {
+        for (k, f) in first.frequencies_hz.iter().enumerate() {
+            push_num(&mut s, *f);
+            for sp in &spectra {
+                s.push(',');
+                push_num(&mut s, sp.amplitudes[k]);
+            }
+            s.push('\n');
+        }
+    }
+    write_text(&dir.file("spectra.csv"), &s)?;
+    // plots of gear 4 θz
+    if let (Some(x), Some(i)) = (
+        r.channel("gear4.theta_z"),
+        r.names.iter().position(|n| n == "gear4.theta_z"),
+    ) {
+        let step = (x.len() / 4000).max(1);
+        let pts: Vec<(f64, f64)> = r
+            .times
+            .iter()
+            .zip(x)
+            .step_by(step)
+            .map(|(t, v)| (*t, *v))
+            .collect();
+        let sp = &spectra[i];
+        let fmax = 1000.0;
+        let spts: Vec<(f64, f64)> = sp
+            .frequencies_hz
+            .iter()
+            .zip(&sp.amplitudes)
+            .skip(1)
+            .filter(|(f, _)| **f <= fmax)
+            .map(|(f, a)| (*f, *a))
+            .collect();
+        for ext in ["png", "svg"] {
+            fe_core::plot::LinePlot::new(
+                "Gear 4 torsional vibration",
+                "time (s)",
+                "gear 4 θz (rad)",
+            )
+            .series("gear4.theta_z", pts.clone())
+            .write(&dir.file(&format!("gear4_theta_z.{ext}")))?;
+            fe_core::plot::LinePlot::new(
+                "Gear 4 θz amplitude spectrum",
+                "frequency (Hz)",
+                "amplitude (rad)",
+            )
+            .series("gear4.theta_z", spts.clone())
+            .log_y(true)
+            .write(&dir.file(&format!("gear4_theta_z_spectrum.{ext}")))?;
+        }
+    }
+    let text =
+        serde_json::to_string_pretty(summary).map_err(|e| DrivetrainError::Model(e.to_string()))?;
+    write_text(&dir.file("summary.json"), &text)?;
+    Ok(())
+}

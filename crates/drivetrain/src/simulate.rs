@@ -1,0 +1,778 @@
+//! Time-domain simulation of the drive train (paper Eq. 13,
+//! `M ü + C u̇ + K(t) u = F(t)`) under any combination of the paper's
+//! excitations, by Newmark average acceleration (physics.md §8.1) with the
+//! low-rank mesh update (§8.2).
+//!
+//! # Excitations
+//! * `tvms`: `k_m(t) = c′L(τ_m(t))` with the gear angles advancing at the
+//!   nominal speeds (mesh phasing, physics.md §2.4); off, `k_m = k̄_m`.
+//! * `wt`: harmonic-superposition turbulence (Dryden by default, §3.2) in
+//!   the free wind; torque from the fixed-speed power curve.
+//! * `ws`, `ts`: wind shear and tower shadow (Dolan–Lehn, §3.1) through the
+//!   linearized Eq. 17.
+//! * `pitch`, `surge`, `heave`: prescribed platform motion: the base
+//!   excitation `−M R g̈` (§4.2) and, for pitch and surge, the relative wind.
+//!
+//! The mean aerodynamic torque at the mean wind always acts on the rotor
+//! node (so that the meshes carry load and TVMS has a static deflection to
+//! modulate, §3.4); the run starts from the static solution under it.
+//!
+//! # Systems
+//! * Reduced model: modal form. The mass-normalised modes of the reduced
+//!   `(K̄, M)` diagonalise the constant part (Rayleigh damping is diagonal
+//!   there); the mesh variations `(k_m − k̄_m) β_m β_mᵀ`, `β_m = Φᵀα_m`, go
+//!   through the Woodbury update, and the loads are applied directly in modal
+//!   coordinates (`Φᵀ e_rotor T(t)` and `Φᵀ M R g̈(t)`): O(n·m) per step.
+//! * Full model: sparse `M, C, K̄` factored once (faer Cholesky) and the same
+//!   Woodbury update: two sparse triangular solves per step.
+//!
+//! Outputs are the 6 DOFs of every gear node (relative to the moving
+//! nacelle) and every mesh force `k_m(t) α_mᵀu` (N), sampled every
+//! `output_every` steps.
+use std::sync::{Arc, Mutex};
+
+use faer::Mat;
+use fe_core::{CscMatrix, Excitation, ExcitationContext};
+use newmark::{
+    DiagonalBase, InitialState, LowRankSystem, NewmarkIntegrator, RankOneTerm, Rayleigh,
+    RunOptions, Scheme, SparseBase, TimeFn,
+};
+use platform::{BaseExcitation, Harmonic, PlatformMotion, RelativeWind};
+use serde::Serialize;
+use wind_loads::{AeroTorque, FnWind, Spectrum, Turbine, Turbulence, TurbulenceParams};
+
+use crate::config::{DampingConfig, ModelConfig};
+use crate::error::DrivetrainError;
+use crate::model::{DOF_NAMES, Drivetrain, LinearModel, ModelKind};
+
+type Res<T> = Result<T, DrivetrainError>;
+
+/// The excitation sources of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct ExcitationSet {
+    /// Time-varying mesh stiffness.
+    pub tvms: bool,
+    /// Wind turbulence.
+    pub wt: bool,
+    /// Wind shear.
+    pub ws: bool,
+    /// Tower shadow.
+    pub ts: bool,
+    /// Platform pitch.
+    pub pitch: bool,
+    /// Platform surge.
+    pub surge: bool,
+    /// Platform heave.
+    pub heave: bool,
+}
+
+impl ExcitationSet {
+    /// Every source.
+    pub const ALL: ExcitationSet = ExcitationSet {
+        tvms: true,
+        wt: true,
+        ws: true,
+        ts: true,
+        pitch: true,
+        surge: true,
+        heave: true,
+    };
+
+    /// The short names, in canonical order.
+    pub const NAMES: [&'static str; 7] = ["tvms", "wt", "ws", "ts", "pitch", "surge", "heave"];
+
+    /// Parse `tvms,wt,ws,ts,pitch,surge,heave` (any subset) or `all`.
+    pub fn parse(s: &str) -> Res<Self> {
+        let mut e = ExcitationSet::default();
+        for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            match part {
+                "all" => e = Self::ALL,
+                "tvms" => e.tvms = true,
+                "wt" => e.wt = true,
+                "ws" => e.ws = true,
+                "ts" => e.ts = true,
+                "pitch" => e.pitch = true,
+                "surge" => e.surge = true,
+                "heave" => e.heave = true,
+                other => {
+                    return Err(DrivetrainError::Config(format!(
+                        "unknown excitation `{other}`: expected any of {} or all",
+                        Self::NAMES.join(",")
+                    )));
+                }
+            }
+        }
+        Ok(e)
+    }
+
+    /// The active names joined by commas (`none` when empty).
+    pub fn label(&self) -> String {
+        let on = [
+            self.tvms, self.wt, self.ws, self.ts, self.pitch, self.surge, self.heave,
+        ];
+        let v: Vec<&str> = Self::NAMES
+            .iter()
+            .zip(on)
+            .filter(|(_, o)| *o)
+            .map(|(n, _)| *n)
+            .collect();
+        if v.is_empty() {
+            "none".into()
+        } else {
+            v.join(",")
+        }
+    }
+}
+
+/// Options of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimOptions {
+    /// Sources.
+    pub excitation: ExcitationSet,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Rotor speed (rpm).
+    pub rpm: f64,
+    /// Turbulence seed (overrides the description's).
+    pub seed: u64,
+    /// Output every n-th step.
+    pub output_every: usize,
+    /// Start-up transient skipped in the amplitudes (s).
+    pub skip_s: f64,
+}
+
+impl SimOptions {
+    /// The description's defaults at its rated speed.
+    pub fn from_config(c: &ModelConfig, excitation: ExcitationSet) -> Self {
+        SimOptions {
+            excitation,
+            duration_s: c.simulation.duration_s,
+            dt_s: c.simulation.dt_s,
+            rpm: c.turbine.rated_rotor_speed_rpm,
+            seed: c.excitations.turbulence.seed,
+            output_every: c.simulation.output_every,
+            skip_s: c.simulation.skip_s,
+        }
+    }
+
+    /// Minimum steps per period of the fastest mesh frequency.
+    pub const MIN_STEPS_PER_MESH_PERIOD: f64 = 10.0;
+
+    /// Check the options against the model before computing: positive
+    /// duration and step, the step resolving the fastest mesh frequency
+    /// with at least [`SimOptions::MIN_STEPS_PER_MESH_PERIOD`] steps
+    /// (physics.md §8.3), the skipped transient shorter than the run.
+    pub fn validate(&self, dt: &Drivetrain) -> Res<()> {
+        let bad = |m: String| Err(DrivetrainError::Config(m));
+        if !(self.duration_s > 0.0 && self.duration_s.is_finite()) {
+            return bad(format!("--duration must be > 0 s, got {}", self.duration_s));
+        }
+        if !(self.dt_s > 0.0 && self.dt_s.is_finite()) {
+            return bad(format!("--dt must be > 0 s, got {}", self.dt_s));
+        }
+        if !(self.rpm > 0.0 && self.rpm.is_finite()) {
+            return bad(format!("--rpm must be > 0, got {}", self.rpm));
+        }
+        if self.output_every == 0 {
+            return bad("output_every must be ≥ 1".into());
+        }
+        if !(self.skip_s >= 0.0 && self.skip_s < self.duration_s) {
+            return bad(format!(
+                "the skipped start-up transient ({} s) must be shorter than the run ({} s)",
+                self.skip_s, self.duration_s
+            ));
+        }
+        let f = dt
+            .gearbox
+            .mesh_frequencies_hz(self.rpm)
+            .map_err(|e| DrivetrainError::Config(format!("gears: {e}")))?;
+        let fmax = f.iter().copied().fold(0.0, f64::max);
+        let spp = 1.0 / (fmax * self.dt_s);
+        if spp < Self::MIN_STEPS_PER_MESH_PERIOD {
+            return bad(format!(
+                "time step {} s is too coarse: {spp:.1} steps per period of the {fmax:.2} Hz mesh \
+                 frequency at {} rpm (at least {} needed, physics.md §8.3; use --dt {:.1e} or smaller)",
+                self.dt_s,
+                self.rpm,
+                Self::MIN_STEPS_PER_MESH_PERIOD,
+                1.0 / (Self::MIN_STEPS_PER_MESH_PERIOD * fmax)
+            ));
+        }
+        let steps = (self.duration_s / self.dt_s).round();
+        if steps > 2.0e9 {
+            return bad(format!("{steps} steps is more than this tool supports"));
+        }
+        Ok(())
+    }
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimResult {
+    /// Model simulated.
+    pub kind: ModelKind,
+    /// Model coordinates.
+    pub dofs: usize,
+    /// Output sample interval (s).
+    pub dt_out: f64,
+    /// Output times (s).
+    pub times: Vec<f64>,
+    /// Channel names (`gear4.theta_z`, `mesh.gear1-gear2.force`, …).
+    pub names: Vec<String>,
+    /// `channels[c][k]`.
+    pub channels: Vec<Vec<f64>>,
+    /// Steps taken.
+    pub steps: usize,
+    /// Wall time of the integration including channel evaluation (s).
+    pub seconds: f64,
+    /// Mean aerodynamic torque (N·m).
+    pub mean_torque_n_m: f64,
+    /// Warnings.
+    pub warnings: Vec<String>,
+}
+
+impl SimResult {
+    /// The samples of a channel by name.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.channels[i].as_slice())
+    }
+}
+
+/// A linear output functional `y = w·x` of the integrator's state
+/// (sparse (index, weight) pairs), optionally scaled by a mesh stiffness.
+struct Output {
+    w: Vec<(usize, f64)>,
+    mesh: Option<usize>,
+}
+
+fn turbine(c: &ModelConfig, rpm: f64) -> Turbine {
+    let t = &c.turbine;
+    let mut tb = Turbine::paper_1p5mw();
+    tb.rotor.radius_m = t.blade_radius_m;
+    tb.rotor.hub_height_m = t.hub_height_m;
+    tb.rotor.tower_radius_m = t.tower_radius_m;
+    tb.rotor.overhang_m = t.overhang_m;
+    tb.rotor.shear_exponent = t.wind_shear_exponent;
+    tb.rotor.blades = t.blades;
+    tb.rotor_speed_rpm = rpm;
+    tb.rated_wind_m_s = t.rated_wind_speed_m_s;
+    tb.cut_in_m_s = t.cut_in_m_s;
+    tb.cut_out_m_s = t.cut_out_m_s;
+    tb.rated_power_w = t.rated_power_w;
+    tb
+}
+
+/// The platform motion of the active sources.
+pub fn platform_motion(c: &ModelConfig, e: &ExcitationSet) -> PlatformMotion {
+    let p = &c.excitations.platform;
+    let mut m = PlatformMotion::none();
+    if e.pitch {
+        m = m.with(Harmonic::pitch_deg(p.pitch_deg, p.pitch_hz));
+    }
+    if e.surge {
+        m = m.with(Harmonic::surge(p.surge_m, p.surge_hz));
+    }
+    if e.heave {
+        m = m.with(Harmonic::heave(p.heave_m, p.heave_hz));
+    }
+    m
+}
+
+/// The aerodynamic torque model of the active sources (and its mean torque).
+pub fn aero_torque(c: &ModelConfig, o: &SimOptions) -> Res<(AeroTorque, f64)> {
+    let werr = |e: wind_loads::WindError| DrivetrainError::Config(format!("wind: {e}"));
+    let tb = turbine(c, o.rpm);
+    let v0 = c.turbine.mean_wind_m_s;
+    let mean = tb.steady_torque(v0).map_err(werr)?;
+    let base = AeroTorque::new(tb).map_err(werr)?;
+    let e = &o.excitation;
+    let mut a = if e.wt {
+        let tc = &c.excitations.turbulence;
+        let params = TurbulenceParams {
+            mean_speed_m_s: v0,
+            spectrum: match tc.spectrum.as_str() {
+                "von-karman" => Spectrum::VonKarman,
+                "kaimal" => Spectrum::Kaimal,
+                _ => Spectrum::Dryden,
+            },
+            intensity: tc.intensity,
+            length_scale_m: tc.length_scale_m,
+            f_min_hz: tc.f_min_hz,
+            f_max_hz: tc.f_max_hz,
+            n_harmonics: tc.harmonics,
+            seed: o.seed,
+            ..TurbulenceParams::default()
+        };
+        base.with_wind(Turbulence::new(params).map_err(werr)?)
+    } else {
+        base.with_constant_wind(v0).map_err(werr)?
+    };
+    if e.pitch || e.surge {
+        let mut only = *e;
+        only.heave = false;
+        let rw = RelativeWind::new(platform_motion(c, &only), c.turbine.hub_height_m)
+            .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?;
+        a = a.with_disturbance(FnWind(move |t| rw.disturbance(t).unwrap_or(f64::NAN)));
+    }
+    Ok((a.with_shear(e.ws).with_shadow(e.ts), mean))
+}
+
+/// Run a simulation of `model` (built from `dt`). `progress(fraction)` is
+/// called about every 1 % of the steps.
+pub fn simulate(
+    dt: &Drivetrain,
+    model: &LinearModel,
+    o: &SimOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Res<SimResult> {
+    o.validate(dt)?;
+    let c = &dt.config;
+    let n = model.n();
+    let (torque, t0) = aero_torque(c, o)?;
+    let rotor = model.coordinate(dt.rotor_node, 5).ok_or_else(|| {
+        DrivetrainError::Model("the rotor node's θz is not a model coordinate".into())
+    })?;
+    // mass influence M r_j
+    let mr: Vec<Vec<f64>> = model
+        .rigid
+        .iter()
+        .map(|r| {
+            let mut y = vec![0.0; n];
+            model.m.matvec(r, &mut y);
+            y
+        })
+        .collect();
+    let motion = platform_motion(c, &o.excitation);
+    // speeds and mesh data
+    let speeds = dt
+        .gearbox
+        .train()
+        .speeds_at_rpm(o.rpm)
+        .map_err(|e| DrivetrainError::Config(format!("gears: {e}")))?;
+    let wc = 2.0 * std::f64::consts::PI * speeds.planetary.carrier;
+    let ws = 2.0 * std::f64::consts::PI * speeds.planetary.sun;
+    let w3 = 2.0 * std::f64::consts::PI * speeds.shaft_speeds[0];
+    let mean_k: Vec<f64> = dt.mesh_info.iter().map(|m| m.mean_k).collect();
+    let err_cell: Arc<Mutex<Option<String>>> = Arc::new(Mutex::new(None));
+    let make_stiffness = |tvms: bool| -> TimeFn {
+        let mut meshes = dt.meshes.clone();
+        let mk = mean_k.clone();
+        Box::new(move |t, k: &mut [f64]| {
+            if tvms {
+                meshes.set_positions(wc * t, ws * t, 0.0, w3 * t);
+                for (i, e) in meshes.elements.iter().enumerate() {
+                    k[i] = e.current_k() - mk[i];
+                }
+            }
+        })
+    };
+    // damping
+    let rayleigh = match &c.damping {
+        DampingConfig::Rayleigh {
+            f1_hz,
+            zeta1,
+            f2_hz,
+            zeta2,
+        } => Some(
+            Rayleigh::from_two_frequencies_hz(*f1_hz, *zeta1, *f2_hz, *zeta2)
+                .map_err(|e| DrivetrainError::Config(format!("damping: {e}")))?,
+        ),
+        DampingConfig::Modal { .. } => None,
+    };
+    // outputs in model coordinates
+    let mut names = Vec::new();
+    let mut outs: Vec<Output> = Vec::new();
+    for nn in dt.named.iter().filter(|n| n.gear) {
+        for (d, dn) in DOF_NAMES.iter().enumerate() {
+            if let Some(i) = model.coordinate(nn.node, d) {
+                names.push(format!("{}.{dn}", nn.name));
+                outs.push(Output {
+                    w: vec![(i, 1.0)],
+                    mesh: None,
+                });
+            }
+        }
+    }
+    for (m, info) in dt.mesh_info.iter().enumerate() {
+        names.push(format!("mesh.{}.force", info.name));
+        outs.push(Output {
+            w: model.mesh_alpha[m].clone(),
+            mesh: Some(m),
+        });
+    }
+    let steps = (o.duration_s / o.dt_s).round() as usize;
+    let mut warnings = Vec::new();
+    let t_start = std::time::Instant::now();
+    // the system in integrator coordinates
+    let (mut system, mut u0, out_rows): (
+        Box<dyn fe_core::SecondOrderSystem>,
+        Vec<f64>,
+        Vec<Vec<(usize, f64)>>,
+    ) = match model.kind {
+        ModelKind::Reduced if model.c_elements.is_none() => {
+            let m = Mat::from_fn(n, n, |i, j| 0.0 * (i + j) as f64);
+            let (md, kd) = (dense(&model.m, n, m.clone()), dense(&model.k, n, m));
+            let modes = newmark::dense_modes(&md, &kd, None)
+                .map_err(|e| DrivetrainError::Model(format!("modal form: {e}")))?;
+            let phi = &modes.phi;
+            let r = phi.ncols();
+            let damping: Vec<f64> = match (&c.damping, rayleigh) {
+                (_, Some(ray)) => modes
+                    .lambda
+                    .iter()
+                    .map(|&l| ray.modal_coefficient(l.max(0.0)))
+                    .collect(),
+                (DampingConfig::Modal { ratio }, None) => modes
+                    .lambda
+                    .iter()
+                    .map(|&l| 2.0 * ratio * l.max(0.0).sqrt())
+                    .collect(),
+                _ => vec![0.0; r],
+            };
+            let base = DiagonalBase::new(modes.lambda.clone(), damping)
+                .map_err(|e| DrivetrainError::Model(format!("modal form: {e}")))?;
+            let project = |w: &[(usize, f64)]| -> Vec<f64> {
+                (0..r)
+                    .map(|j| w.iter().map(|&(i, a)| phi[(i, j)] * a).sum())
+                    .collect()
+            };
+            let terms = model
+                .mesh_alpha
+                .iter()
+                .map(|a| RankOneTerm::dense(project(a)))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| DrivetrainError::Model(format!("mesh terms: {e}")))?;
+            let b_rot = project(&[(rotor, 1.0)]);
+            let mr_q: Vec<Vec<f64>> = mr
+                .iter()
+                .map(|v| {
+                    let w: Vec<(usize, f64)> = v
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, x)| **x != 0.0)
+                        .map(|(i, x)| (i, *x))
+                        .collect();
+                    project(&w)
+                })
+                .collect();
+            let load = make_load(
+                torque,
+                !(o.excitation.wt
+                    || o.excitation.ws
+                    || o.excitation.ts
+                    || o.excitation.pitch
+                    || o.excitation.surge),
+                &motion,
+                b_rot.clone(),
+                mr_q,
+                err_cell.clone(),
+            )?;
+            let sys = LowRankSystem::new(base, terms, make_stiffness(o.excitation.tvms), load)
+                .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
+            let q0: Vec<f64> = (0..r)
+                .map(|j| {
+                    if modes.lambda[j] > 0.0 {
+                        b_rot[j] * t0 / modes.lambda[j]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let rows = outs
+                .iter()
+                .map(|out| {
+                    project(&out.w)
+                        .into_iter()
+                        .enumerate()
+                        .filter(|(_, v)| *v != 0.0)
+                        .collect()
+                })
+                .collect();
+            (Box::new(sys), q0, rows)
+        }
+        _ => {
+            let mut cmat = match rayleigh {
+                Some(ray) => ray
+                    .sparse(&model.m, &model.k)
+                    .map_err(|e| DrivetrainError::Model(format!("damping: {e}")))?,
+                None => {
+                    return Err(DrivetrainError::Config(
+                            "modal damping (damping.kind = \"modal\") is only available for the reduced model \
+                             without element damping; use Rayleigh damping"
+                                .into(),
+                        ));
+                }
+            };
+            if let Some(ce) = &model.c_elements {
+                cmat = add_sparse(&cmat, ce)?;
+            }
+            let base = SparseBase::new(model.m.clone(), cmat, model.k.clone())
+                .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
+            let terms = model
+                .mesh_alpha
+                .iter()
+                .map(|a| {
+                    RankOneTerm::sparse(
+                        a.iter().map(|x| x.0).collect(),
+                        a.iter().map(|x| x.1).collect(),
+                    )
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| DrivetrainError::Model(format!("mesh terms: {e}")))?;
+            let mut b_rot = vec![0.0; n];
+            b_rot[rotor] = 1.0;
+            let load = make_load(
+                torque,
+                !(o.excitation.wt
+                    || o.excitation.ws
+                    || o.excitation.ts
+                    || o.excitation.pitch
+                    || o.excitation.surge),
+                &motion,
+                b_rot.clone(),
+                mr.clone(),
+                err_cell.clone(),
+            )?;
+            let sys = LowRankSystem::new(base, terms, make_stiffness(o.excitation.tvms), load)
+                .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
+            let f0: Vec<f64> = b_rot.iter().map(|b| b * t0).collect();
+            let u0 = fe_core::linalg::static_solve(&model.k, &f0)?;
+            let rows = outs.iter().map(|out| out.w.clone()).collect();
+            (Box::new(sys), u0, rows)
+        }
+    };
+    let _ = &mut u0;
+    let nx = system.n();
+    let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration)
+        .map_err(|e| DrivetrainError::Model(format!("integrator: {e}")))?;
+    // channels evaluated from the state
+    let mesh_k = {
+        let meshes = dt.meshes.clone();
+        let mk = mean_k.clone();
+        let tvms = o.excitation.tvms;
+        move |t: f64, m: usize, cache: &mut PaperMeshesCache| -> f64 {
+            if !tvms {
+                return mk[m];
+            }
+            if cache.t != t {
+                cache.meshes.set_positions(wc * t, ws * t, 0.0, w3 * t);
+                cache.t = t;
+            }
+            let _ = &meshes;
+            cache.meshes.elements[m].current_k()
+        }
+    };
+    let mut cache = PaperMeshesCache {
+        t: f64::NAN,
+        meshes: dt.meshes.clone(),
+    };
+    let mut channels: Vec<Vec<f64>> =
+        vec![Vec::with_capacity(steps / o.output_every + 1); outs.len()];
+    let mut times = Vec::with_capacity(steps / o.output_every + 1);
+    // output rows: dense (modal coordinates) through one faer product, or sparse
+    let dense_rows = out_rows.iter().map(Vec::len).sum::<usize>() > out_rows.len() * nx / 4;
+    let row_mat = Mat::from_fn(out_rows.len(), nx, |i, j| {
+        out_rows[i]
+            .iter()
+            .find(|(k, _)| *k == j)
+            .map_or(0.0, |(_, w)| *w)
+    });
+    let mut ybuf = vec![0.0; out_rows.len()];
+    let mut record = |t: f64,
+                      x: &[f64],
+                      channels: &mut Vec<Vec<f64>>,
+                      times: &mut Vec<f64>,
+                      cache: &mut PaperMeshesCache| {
+        times.push(t);
+        if dense_rows {
+            let xr = faer::MatRef::from_column_major_slice(x, nx, 1);
+            let yr = faer::MatMut::from_column_major_slice_mut(&mut ybuf, out_rows.len(), 1);
+            faer::linalg::matmul::matmul(
+                yr,
+                faer::Accum::Replace,
+                row_mat.as_ref(),
+                xr,
+                1.0,
+                faer::Par::Seq,
+            );
+        } else {
+            for (y, row) in ybuf.iter_mut().zip(&out_rows) {
+                *y = row.iter().map(|&(i, w)| w * x[i]).sum();
+            }
+        }
+        for (ci, out) in outs.iter().enumerate() {
+            let mut y = ybuf[ci];
+            if let Some(m) = out.mesh {
+                y *= mesh_k(t, m, cache);
+            }
+            channels[ci].push(y);
+        }
+    };
+    let chunk = (steps / 100).max(o.output_every);
+    let chunk = chunk - chunk % o.output_every;
+    let mut state = InitialState {
+        t: 0.0,
+        u: u0,
+        v: vec![0.0; nx],
+        a: None,
+    };
+    record(0.0, &state.u, &mut channels, &mut times, &mut cache);
+    let mut done = 0usize;
+    while done < steps {
+        let ns = chunk.min(steps - done);
+        let opts = RunOptions {
+            dt: o.dt_s,
+            n_steps: ns,
+            decimation: o.output_every,
+            store_states: false,
+            divergence_limit: 1e6,
+            resolve_frequency_hz: None,
+            min_steps_per_period: 20.0,
+        };
+        // outputs at the decimated steps (the driver also reports the chunk's
+        // initial state, recorded already)
+        let mut first = true;
+        let mut rec = vec![newmark::Channel::new("outputs", |t, u, _v, _a| {
+            if !first {
+                record(t, u, &mut channels, &mut times, &mut cache);
+            }
+            first = false;
+            0.0
+        })];
+        let res = newmark::simulate(system.as_mut(), &mut integ, &state, &opts, &mut rec);
+        drop(rec);
+        if let Some(m) = err_cell.lock().ok().and_then(|g| g.clone()) {
+            return Err(DrivetrainError::Model(format!("excitation: {m}")));
+        }
+        let res = res.map_err(|e| DrivetrainError::Model(format!("time integration: {e}")))?;
+        for w in res.warnings {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+        state = res.final_state.into();
+        done += ns;
+        progress(done as f64 / steps as f64);
+    }
+    Ok(SimResult {
+        kind: model.kind,
+        dofs: nx,
+        dt_out: o.dt_s * o.output_every as f64,
+        times,
+        names,
+        channels,
+        steps,
+        seconds: t_start.elapsed().as_secs_f64(),
+        mean_torque_n_m: t0,
+        warnings,
+    })
+}
+
+struct PaperMeshesCache {
+    t: f64,
+    meshes: gear_mesh::paper::PaperMeshes,
+}
+
+fn dense(a: &CscMatrix, n: usize, mut m: Mat<f64>) -> Mat<f64> {
+    let _ = n;
+    for j in 0..a.ncols() {
+        for p in a.col_ptr()[j]..a.col_ptr()[j + 1] {
+            m[(a.row_idx()[p], j)] = a.values()[p];
+        }
+    }
+    m
+}
+
+fn add_sparse(a: &CscMatrix, b: &CscMatrix) -> Res<CscMatrix> {
+    let mut t = Vec::with_capacity(a.values().len() + b.values().len());
+    for x in [a, b] {
+        for j in 0..x.ncols() {
+            for p in x.col_ptr()[j]..x.col_ptr()[j + 1] {
+                t.push((x.row_idx()[p], j, x.values()[p]));
+            }
+        }
+    }
+    Ok(CscMatrix::from_triplets(a.nrows(), a.ncols(), &t)?)
+}
+
+/// Interval of the aerodynamic-torque grid (s): the torque (turbulence
+/// harmonics ≤ 10 Hz, 3P shear/shadow harmonics, 0.1 Hz platform terms) is
+/// evaluated every 0.25 ms and interpolated linearly in between; the
+/// interpolation error of a harmonic of frequency f is below
+/// `(2π f h)²/8` = 3·10⁻⁴ of its amplitude up to 100 Hz. Evaluating the
+/// 100-harmonic turbulence at every 50 µs step would cost more than the
+/// whole time step of the reduced model.
+pub const TORQUE_STEP_S: f64 = 2.5e-4;
+
+/// `F(t) = b_rot T_aero(t) − Σ_j mr_j g̈_j(t)` in integrator coordinates.
+fn make_load(
+    torque: AeroTorque,
+    constant: bool,
+    motion: &PlatformMotion,
+    b_rot: Vec<f64>,
+    mr: Vec<Vec<f64>>,
+    err: Arc<Mutex<Option<String>>>,
+) -> Res<TimeFn> {
+    let base = if motion.harmonics.is_empty() && motion.series.is_none() {
+        None
+    } else {
+        Some(
+            BaseExcitation::from_mass_influence(mr, motion.clone())
+                .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?,
+        )
+    };
+    let nz: Vec<(usize, f64)> = b_rot
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(i, v)| (i, *v))
+        .collect();
+    let mut grid = (f64::NAN, 0.0, 0.0);
+    Ok(Box::new(move |t, f: &mut [f64]| {
+        let fail = |m: String| {
+            if let Ok(mut g) = err.lock() {
+                if g.is_none() {
+                    *g = Some(format!("t = {t} s: {m}"));
+                }
+            }
+            f64::NAN
+        };
+        // the torque sampled on a TORQUE_STEP_S grid and interpolated linearly
+        let k = (t / TORQUE_STEP_S).floor();
+        if k != grid.0 {
+            let ta = k * TORQUE_STEP_S;
+            let eval = |tt: f64| torque.torque(tt, None).map_err(|e| e.to_string());
+            // the next interval starts where the previous one ended
+            let start = if k == grid.0 + 1.0 {
+                Ok(grid.2)
+            } else {
+                eval(ta)
+            };
+            let pair = if constant {
+                eval(0.0).map(|v| (v, v))
+            } else {
+                start.and_then(|a| eval(ta + TORQUE_STEP_S).map(|b| (a, b)))
+            };
+            match pair {
+                Ok((a, b)) => grid = (k, a, b),
+                Err(m) => grid = (k, fail(m.clone()), fail(m)),
+            }
+        }
+        let w = t / TORQUE_STEP_S - k;
+        let tq = grid.1 + w * (grid.2 - grid.1);
+        for &(i, b) in &nz {
+            f[i] += b * tq;
+        }
+        if let Some(b) = &base {
+            if let Err(e) = b.add_load(&ExcitationContext::at(t), f) {
+                let v = fail(e.to_string());
+                f[0] = v;
+            }
+        }
+    }))
+}

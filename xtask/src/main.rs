@@ -52,9 +52,10 @@ fn main() -> ExitCode {
         Some("validate") => validate(&args[1..]),
         Some("refgen") => refgen(&args[1..]),
         Some("check-deps") => check_deps(),
+        Some("calibrate") => calibrate(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps>"
+                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps | calibrate>"
             );
             return ExitCode::from(2);
         }
@@ -411,4 +412,53 @@ mod tests {
         let dat = "\n     E I G E N V A L U E   O U T P U T\n\n MODE NO    EIGENVALUE                       FREQUENCY   \n                                     REAL PART            IMAGINARY PART\n                           (RAD/TIME)      (CYCLES/TIME     (RAD/TIME)\n\n      1   0.1234E+06   0.3513E+03   0.5591E+02   0.0000E+00\n      2   0.4934E+06   0.7024E+03   0.1118E+03   0.0000E+00\n\n";
         assert_eq!(parse_ccx_frequencies(dat), vec![55.91, 111.8]);
     }
+}
+
+/// `cargo xtask calibrate`: calibrate the unstated parameters of the
+/// built-in drive train against the paper's Table 2 ("proposed" column, read
+/// from validation/reference/paper_tables.toml) and write the factors into
+/// crates/drivetrain/data/paper_1p5mw.toml (see drivetrain::calibrate).
+fn calibrate() -> anyhow::Result<bool> {
+    use anyhow::Context;
+    let root = workspace_root();
+    let tables = root.join("validation/reference/paper_tables.toml");
+    let text = std::fs::read_to_string(&tables).with_context(|| tables.display().to_string())?;
+    let t: toml::Table = toml::from_str(&text).with_context(|| tables.display().to_string())?;
+    let targets: Vec<f64> = t
+        .get("table2_natural_frequencies_hz")
+        .and_then(|v| v.get("proposed"))
+        .and_then(|v| v.as_array())
+        .context("paper_tables.toml: no [table2_natural_frequencies_hz] proposed")?
+        .iter()
+        .map(|v| v.as_float().context("Table 2 value is not a number"))
+        .collect::<anyhow::Result<_>>()?;
+    let path = root.join("crates/drivetrain/data/paper_1p5mw.toml");
+    let desc = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
+    let cfg = drivetrain::config::LoadedConfig {
+        model: drivetrain::config::ModelConfig::parse(&desc, &path.display().to_string())?,
+        source: path.display().to_string(),
+        base_dir: root.clone(),
+    };
+    let res = drivetrain::calibrate::calibrate(&cfg, &targets, &mut |m| eprintln!("{m}"))?;
+    let new = drivetrain::calibrate::write_factors(&desc, &res.factors)?;
+    fe_core::output::write_atomic(&path, new.as_bytes())?;
+    println!(
+        "{} evaluations; factors written to {}",
+        res.evaluations,
+        path.display()
+    );
+    println!(
+        "{:>5} {:>10} {:>10} {:>8}",
+        "mode", "model", "Table 2", "error"
+    );
+    for (i, (f, e)) in res.frequencies_hz.iter().zip(&res.errors).enumerate() {
+        println!(
+            "{:>5} {:>10.2} {:>10.2} {:>7.2}%",
+            i + 1,
+            f,
+            targets[i],
+            100.0 * e
+        );
+    }
+    Ok(true)
 }

@@ -10,6 +10,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod calibrate;
 pub mod config;
 pub mod error;
 pub mod fe_model;
@@ -19,6 +20,7 @@ pub mod output;
 pub mod simulate;
 pub mod validation;
 pub mod validation_cms;
+pub mod validation_paper;
 
 pub use error::DrivetrainError;
 pub use fe_model::FeModel;

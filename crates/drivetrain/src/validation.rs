@@ -18,6 +18,7 @@ pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, Str
     match runner {
         "drivetrain/fe-modal" => Some(fe_modal(dir)),
         "drivetrain/shaft-modes" => Some(shaft_modes(dir)),
+        "drivetrain/paper-1p5mw" => Some(crate::validation_paper::run(dir)),
         r if r.starts_with("drivetrain/cms-") => crate::validation_cms::run(r, dir),
         _ => None,
     }

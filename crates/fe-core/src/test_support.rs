@@ -230,7 +230,7 @@ pub mod cases {
         File {
             /// File name relative to the case folder.
             file: String,
-            /// Key of a number or an array of numbers.
+            /// Key of a number or an array of numbers (dots walk into tables).
             key: String,
             /// Index into the array (omit for a number).
             #[serde(default)]
@@ -296,9 +296,17 @@ pub mod cases {
                     std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
                 let table: toml::Table =
                     toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-                let v = table
-                    .get(key)
+                // dotted keys walk into tables: `table2.proposed`
+                let mut parts = key.split('.');
+                let first = parts.next().unwrap_or_default();
+                let mut v = table
+                    .get(first)
                     .ok_or_else(|| format!("{}: no key {key}", p.display()))?;
+                for part in parts {
+                    v = v
+                        .get(part)
+                        .ok_or_else(|| format!("{}: no key {key}", p.display()))?;
+                }
                 let v = match index {
                     Some(i) => v
                         .as_array()

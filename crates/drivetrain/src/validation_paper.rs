@@ -1,0 +1,113 @@
+//! Validation runner `drivetrain/paper-1p5mw`: the built-in 1.5 MW drive
+//! train against the paper (Table 2, Fig. 7) and the reduced model against
+//! the full FE model.
+//!
+//! Quantities:
+//! * `fn1_hz … fn12_hz`: reduced-model natural frequencies (also returned as
+//!   `fnK_vs_ansys_hz` for the comparison with the paper's ANSYS column);
+//! * `reduced_vs_full_max_rel_diff`, `min_mac`: the first 12 modes of the
+//!   reduced model against the full FE model (MAC pairing);
+//! * `tvms_strongest_mesh_line_hz`: under TVMS alone at the rated speed, the
+//!   frequency of the largest line of gear 4 θz among the mesh lines
+//!   (harmonics 1–3 of f_p, f_e12 and f_e34);
+//! * `tvms_amplitude_reduced_over_full`: gear 4 θz amplitude under TVMS,
+//!   reduced over full model, over the case's `[input] full_duration_s`;
+//! * `dofs_reduced`, `dofs_full`.
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::config::LoadedConfig;
+use crate::modal::{mac_pairing, modal};
+use crate::model::{Drivetrain, ModelKind};
+use crate::simulate::{ExcitationSet, SimOptions, simulate};
+
+#[derive(serde::Deserialize)]
+struct Input {
+    tvms_duration_s: f64,
+    full_duration_s: f64,
+    full_skip_s: f64,
+}
+
+/// Run the case in `dir`.
+pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
+    #[derive(serde::Deserialize)]
+    struct File {
+        input: Input,
+    }
+    let p = dir.join("case.toml");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let f: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    let input: File = File {
+        input: f
+            .get("input")
+            .cloned()
+            .ok_or("case.toml: no [input]")?
+            .try_into()
+            .map_err(|e| format!("{}: [input]: {e}", p.display()))?,
+    };
+    let inp = input.input;
+    let e = |e: crate::error::DrivetrainError| e.to_string();
+    let cfg = LoadedConfig::builtin().map_err(e)?;
+    let dt = Drivetrain::build(&cfg).map_err(e)?;
+    let red = dt.model(ModelKind::Reduced).map_err(e)?;
+    let full = dt.model(ModelKind::Full).map_err(e)?;
+    let mr = modal(&red, 12).map_err(e)?;
+    let mf = modal(&full, 12).map_err(e)?;
+    let pairs = mac_pairing(&mr, &mf).map_err(e)?;
+    let mut out = BTreeMap::new();
+    for (i, f) in mr.frequencies_hz.iter().enumerate() {
+        out.insert(format!("fn{}_hz", i + 1), *f);
+        out.insert(format!("fn{}_vs_ansys_hz", i + 1), *f);
+    }
+    let mut maxd = 0.0f64;
+    let mut minmac = 1.0f64;
+    for (i, p) in pairs.iter().enumerate() {
+        // pair by order; the MAC must confirm it
+        let d = (mr.frequencies_hz[i] / mf.frequencies_hz[i] - 1.0).abs();
+        maxd = maxd.max(d);
+        let m = crate::modal::mac(&mr.shapes[i], &mf.shapes[i]);
+        minmac = minmac.min(if p.mode_b == i + 1 { m } else { 0.0 });
+    }
+    out.insert("reduced_vs_full_max_rel_diff".into(), maxd);
+    out.insert("min_mac".into(), minmac);
+    out.insert("dofs_reduced".into(), red.n() as f64);
+    out.insert("dofs_full".into(), full.n() as f64);
+    // TVMS spectrum (reduced)
+    let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms").map_err(e)?);
+    o.duration_s = inp.tvms_duration_s;
+    o.skip_s = 0.25 * o.duration_s;
+    let r = simulate(&dt, &red, &o, &mut |_| {}).map_err(e)?;
+    let sp = crate::output::channel_spectrum(&r, "gear4.theta_z", o.skip_s).map_err(e)?;
+    let fm = dt
+        .gearbox
+        .mesh_frequencies_hz(o.rpm)
+        .map_err(|x| x.to_string())?;
+    let mut best = (0.0, 0.0);
+    for base in fm {
+        for h in 1..=3 {
+            let f = base * h as f64;
+            if let Some(l) = fe_core::signal::amplitude_near(&sp, f, 1.0) {
+                if l.amplitude > best.1 {
+                    best = (l.frequency_hz, l.amplitude);
+                }
+            }
+        }
+    }
+    out.insert("tvms_strongest_mesh_line_hz".into(), best.0);
+    // reduced against full, short TVMS run
+    let mut o2 = o.clone();
+    o2.duration_s = inp.full_duration_s;
+    o2.skip_s = inp.full_skip_s;
+    let amp = |m: &crate::model::LinearModel| -> Result<f64, String> {
+        let r = simulate(&dt, m, &o2, &mut |_| {}).map_err(e)?;
+        let s = crate::output::summaries(&r, o2.skip_s).map_err(e)?;
+        s.iter()
+            .find(|c| c.name == "gear4.theta_z")
+            .map(|c| c.summary.amplitude)
+            .ok_or_else(|| "no gear4.theta_z channel".to_string())
+    };
+    let ar = amp(&red)?;
+    let af = amp(&full)?;
+    out.insert("tvms_amplitude_reduced_over_full".into(), ar / af);
+    Ok(out)
+}

@@ -403,17 +403,6 @@ fn check_deps() -> Result<bool> {
     Ok(ok)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn parses_ccx_dat() {
-        let dat = "\n     E I G E N V A L U E   O U T P U T\n\n MODE NO    EIGENVALUE                       FREQUENCY   \n                                     REAL PART            IMAGINARY PART\n                           (RAD/TIME)      (CYCLES/TIME     (RAD/TIME)\n\n      1   0.1234E+06   0.3513E+03   0.5591E+02   0.0000E+00\n      2   0.4934E+06   0.7024E+03   0.1118E+03   0.0000E+00\n\n";
-        assert_eq!(parse_ccx_frequencies(dat), vec![55.91, 111.8]);
-    }
-}
-
 /// `cargo xtask calibrate`: calibrate the unstated parameters of the
 /// built-in drive train against the paper's Table 2 ("proposed" column, read
 /// from validation/reference/paper_tables.toml) and write the factors into
@@ -461,4 +450,15 @@ fn calibrate() -> anyhow::Result<bool> {
         );
     }
     Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_ccx_dat() {
+        let dat = "\n     E I G E N V A L U E   O U T P U T\n\n MODE NO    EIGENVALUE                       FREQUENCY   \n                                     REAL PART            IMAGINARY PART\n                           (RAD/TIME)      (CYCLES/TIME     (RAD/TIME)\n\n      1   0.1234E+06   0.3513E+03   0.5591E+02   0.0000E+00\n      2   0.4934E+06   0.7024E+03   0.1118E+03   0.0000E+00\n\n";
+        assert_eq!(parse_ccx_frequencies(dat), vec![55.91, 111.8]);
+    }
 }

@@ -1,0 +1,217 @@
+//! End-to-end tests of the drive-train commands (`config`, `modal`, `gears`,
+//! `simulate`, `run`) through the built binary: JSON contracts and the
+//! refusal of bad descriptions before any computing, without leaving an
+//! output folder behind.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_drivetrain"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("drivetrain-e2e-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn default_text() -> String {
+    let out = bin().args(["config", "--print-default"]).output().unwrap();
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8(out.stdout.clone()).unwrap();
+    assert_eq!(s.trim().lines().count(), 1, "exactly one line of JSON: {s}");
+    serde_json::from_str(s.trim()).unwrap()
+}
+
+/// Run `simulate` on a modified description and expect a refusal whose
+/// message contains `needle`, with nothing on stdout and no output folder.
+fn refused(name: &str, text: &str, extra: &[&str], needle: &str) {
+    let dir = scratch(name);
+    let cfg = dir.join("model.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let out_dir = dir.join("out");
+    let out = bin()
+        .arg("simulate")
+        .arg("--config")
+        .arg(&cfg)
+        .args(["--duration", "0.01", "--quiet", "--out"])
+        .arg(&out_dir)
+        .args(extra)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+    assert!(out.stdout.is_empty(), "{name}: stdout not empty");
+    assert!(err.contains(needle), "{name}: `{needle}` not in: {err}");
+    assert!(!out_dir.exists(), "{name}: output folder left behind");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "{name}: stray files {leftovers:?}");
+}
+
+#[test]
+fn printed_default_round_trips() {
+    let dir = scratch("roundtrip");
+    let p = dir.join("m.toml");
+    std::fs::write(&p, default_text()).unwrap();
+    let out = bin()
+        .arg("config")
+        .arg("--config")
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn unknown_key_is_refused_with_its_line() {
+    let text = default_text().replace("overhang_m = 5.0", "overhang_m = 5.0\noverhang_ft = 16.4");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("overhang_ft"))
+        .unwrap()
+        + 1;
+    refused("unknown", &text, &[], &format!("model.toml:{line}:"));
+}
+
+#[test]
+fn negative_stiffness_is_refused() {
+    let text = default_text().replacen("stiffness = [4.0e9,", "stiffness = [-4.0e9,", 1);
+    refused("negative", &text, &[], "planet_bearing: stiffness[0]");
+}
+
+#[test]
+fn assembly_condition_is_refused() {
+    let text = default_text().replace("planets = 3 ", "planets = 4 ");
+    refused("assembly", &text, &[], "assembly condition");
+}
+
+#[test]
+fn missing_mesh_file_is_refused() {
+    let text = default_text().replace(
+        "generated = { inner_radius_m",
+        "mesh = \"no-such-carrier.inp\"\n# generated = { inner_radius_m",
+    );
+    refused("nomesh", &text, &[], "no-such-carrier.inp does not exist");
+}
+
+#[test]
+fn missing_node_set_is_refused() {
+    let dir = scratch("nodeset-mesh");
+    // a one-element S8 mesh without the carrier's node sets
+    let inp = "*NODE\n1,0,0,0\n2,1,0,0\n3,1,1,0\n4,0,1,0\n5,0.5,0,0\n6,1,0.5,0\n7,0.5,1,0\n8,0,0.5,0\n\
+               *ELEMENT, TYPE=S8, ELSET=P\n1,1,2,3,4,5,6,7,8\n*MATERIAL, NAME=STEEL\n*ELASTIC\n2.1e11,0.3\n\
+               *DENSITY\n7850\n*SHELL SECTION, ELSET=P, MATERIAL=STEEL\n0.05\n";
+    let mesh = dir.join("carrier.inp");
+    std::fs::write(&mesh, inp).unwrap();
+    let text = default_text().replace(
+        "generated = { inner_radius_m",
+        &format!(
+            "mesh = {:?}\n# generated = {{ inner_radius_m",
+            mesh.display().to_string()
+        ),
+    );
+    refused("nodeset", &text, &[], "no node set BORE_A");
+}
+
+#[test]
+fn coarse_time_step_is_refused() {
+    refused("coarse", &default_text(), &["--dt", "5e-4"], "too coarse");
+}
+
+#[test]
+fn gears_json_has_the_mesh_frequencies() {
+    let v = json(&bin().args(["gears", "--json"]).output().unwrap());
+    let f = v["mesh_frequencies_hz"]["gear1_gear2_fe12"]
+        .as_f64()
+        .unwrap();
+    assert!((f - 165.6296).abs() < 1e-3, "{f}");
+    assert_eq!(v["mesh_stiffness"].as_array().unwrap().len(), 8);
+}
+
+#[test]
+fn modal_json_both_models_with_mac() {
+    let v = json(
+        &bin()
+            .args(["modal", "--json", "--model", "both", "--modes", "6"])
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(v["model"], "reduced");
+    let f: Vec<f64> = v["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(f.len(), 6);
+    assert!(f.windows(2).all(|w| w[0] <= w[1]));
+    for p in v["mac_pairing"].as_array().unwrap() {
+        // reduction error of the retained modes: see validation case drivetrain-paper-1p5mw
+        assert!(p["mac"].as_f64().unwrap() > 0.95);
+        assert!(p["relative_difference"].as_f64().unwrap().abs() < 5e-3);
+    }
+}
+
+#[test]
+fn simulate_writes_a_complete_folder_and_one_json_object() {
+    let dir = scratch("sim");
+    let out_dir = dir.join("res");
+    let v = json(
+        &bin()
+            .args([
+                "simulate",
+                "--excitation",
+                "tvms,ts",
+                "--duration",
+                "0.5",
+                "--json",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out_dir)
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(v["excitation"], "tvms,ts");
+    let ch = &v["channels"]["gear4.theta_z"];
+    assert!(ch["amplitude"].as_f64().unwrap() > 0.0);
+    assert!(
+        v["channels"]["mesh.gear1-gear2.force"]["mean"]
+            .as_f64()
+            .unwrap()
+            > 1e5
+    );
+    for f in [
+        "timeseries.csv",
+        "spectra.csv",
+        "summary.json",
+        "gear4_theta_z.png",
+        "gear4_theta_z.svg",
+        "gear4_theta_z_spectrum.png",
+        "gear4_theta_z_spectrum.svg",
+    ] {
+        assert!(Path::new(&out_dir).join(f).is_file(), "{f} missing");
+    }
+    let header = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    let header = header.lines().next().unwrap().to_string();
+    assert!(header.starts_with("time_s,sun.x,"), "{header}");
+    assert!(header.contains("mesh.planet3-ring.force"));
+}

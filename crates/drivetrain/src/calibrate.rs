@@ -2,7 +2,8 @@
 //! Table 2 natural frequencies.
 //!
 //! Only the factors of `[calibration]` move (shaft diameters, bearing
-//! stiffnesses of three groups, carrier and ring thickness); every stated
+//! stiffnesses of three groups, carrier and ring thickness, generator
+//! torsional stiffness); every stated
 //! value (gears, masses, inertias, mesh stiffness, turbine) stays fixed.
 //! Objective: the largest relative error `max_i |f_i/f_i^paper − 1|` over
 //! the first `n` modes paired by order, ties broken by the rms error.
@@ -58,8 +59,9 @@ fn better(a: (f64, f64), b: (f64, f64)) -> bool {
     a.0 < b.0 - 1e-6 || ((a.0 - b.0).abs() <= 1e-6 && a.1 < b.1 - 1e-9)
 }
 
-/// Calibrate the factors of `cfg` against `targets` (Hz), starting from the
-/// factors in `cfg`. `log(msg)` receives one line per improvement.
+/// Calibrate the factors of `cfg` against `targets` (Hz), starting from all
+/// factors at 1 (so the result does not depend on an earlier calibration).
+/// `log(msg)` receives one line per improvement.
 pub fn calibrate(
     cfg: &LoadedConfig,
     targets: &[f64],
@@ -71,6 +73,9 @@ pub fn calibrate(
         ));
     }
     let mut cur = cfg.clone();
+    for i in 0..cur.model.calibration.as_pairs().len() {
+        cur.model.calibration.set(i, 1.0);
+    }
     let (mut freqs, mut errs) = frequencies_against(&cur, targets)?;
     let mut best = score(&errs);
     let mut evaluations = 1;

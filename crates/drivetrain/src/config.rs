@@ -470,11 +470,13 @@ pub struct CalibrationConfig {
     pub carrier_thickness_scale: f64,
     /// Scale on the ring rim thickness.
     pub ring_thickness_scale: f64,
+    /// Scale on the generator's torsional stiffness.
+    pub generator_stiffness_scale: f64,
 }
 
 impl CalibrationConfig {
     /// The factors as `(name, value)` pairs, in declaration order.
-    pub fn as_pairs(&self) -> [(&'static str, f64); 6] {
+    pub fn as_pairs(&self) -> [(&'static str, f64); 7] {
         [
             ("shaft_diameter_scale", self.shaft_diameter_scale),
             ("main_bearing_scale", self.main_bearing_scale),
@@ -482,6 +484,7 @@ impl CalibrationConfig {
             ("planet_bearing_scale", self.planet_bearing_scale),
             ("carrier_thickness_scale", self.carrier_thickness_scale),
             ("ring_thickness_scale", self.ring_thickness_scale),
+            ("generator_stiffness_scale", self.generator_stiffness_scale),
         ]
     }
 
@@ -493,7 +496,8 @@ impl CalibrationConfig {
             2 => self.shaft_bearing_scale = v,
             3 => self.planet_bearing_scale = v,
             4 => self.carrier_thickness_scale = v,
-            _ => self.ring_thickness_scale = v,
+            5 => self.ring_thickness_scale = v,
+            _ => self.generator_stiffness_scale = v,
         }
     }
 }

@@ -18,6 +18,7 @@ pub mod modal;
 pub mod model;
 pub mod output;
 pub mod simulate;
+pub mod studies;
 pub mod validation;
 pub mod validation_cms;
 pub mod validation_paper;

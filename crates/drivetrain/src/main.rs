@@ -88,6 +88,89 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Response amplitudes against rotor speed (one simulation per speed, in
+    /// parallel; resumable; shardable).
+    Sweep {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Speeds start:end:step (rpm).
+        #[arg(long, default_value = "5:20:0.25")]
+        rpm: String,
+        /// Excitations (see `simulate`).
+        #[arg(long, default_value = "tvms")]
+        excitation: String,
+        /// Simulated time per speed (s).
+        #[arg(long, default_value_t = 2.0)]
+        duration: f64,
+        /// Start-up transient skipped per speed (s).
+        #[arg(long, default_value_t = 1.0)]
+        skip: f64,
+        /// Time step (s); default: the description's.
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Parallel simulations (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run every N-th speed starting at the I-th (0-based): `I/N`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output folder (speeds/ holds one file per finished speed).
+        #[arg(long, default_value = "sweep-out")]
+        out: PathBuf,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join sweep shards: the speeds of every DIR into --out, with sweep.csv and plots.
+    Merge {
+        /// Shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder (default: the first DIR).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Critical-speed (Campbell) map: natural frequencies against mesh-frequency orders.
+    Campbell {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Speed range start:end[:step] (rpm).
+        #[arg(long, default_value = "5:20")]
+        rpm: String,
+        /// Number of modes.
+        #[arg(long, default_value_t = 12)]
+        modes: usize,
+        /// Output folder for campbell.csv, crossings.csv and the plot.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Each excitation source alone at rated speed and all combined: gear 4
+    /// θz amplitudes, ranking (Table 5), amplitudes under heave (Table 4).
+    Excitations {
+        /// Model description (TOML); default: the built-in one.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Simulated time per source (s).
+        #[arg(long, default_value_t = 25.0)]
+        duration: f64,
+        /// Start-up transient skipped (s).
+        #[arg(long, default_value_t = 5.0)]
+        skip: f64,
+        /// Output folder for plots and summaries.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time-domain simulation under the chosen excitations.
     Simulate {
         /// Model description (TOML); default: the built-in one.
@@ -184,6 +267,62 @@ fn run(cli: Cli) -> Result<()> {
             json,
         } => modal_cmd(config, model, modes, json),
         Command::Gears { config, rpm, json } => gears_cmd(config, rpm, json),
+        Command::Sweep {
+            config,
+            rpm,
+            excitation,
+            duration,
+            skip,
+            dt,
+            jobs,
+            shard,
+            out,
+            json,
+            quiet,
+        } => sweep_cmd(
+            config,
+            &rpm,
+            &excitation,
+            duration,
+            skip,
+            dt,
+            jobs,
+            shard,
+            out,
+            json,
+            quiet,
+        ),
+        Command::Merge { dirs, out } => {
+            let results = drivetrain::studies::collect(&dirs)?;
+            let out = out.unwrap_or_else(|| dirs[0].clone());
+            std::fs::create_dir_all(out.join("speeds"))
+                .with_context(|| out.display().to_string())?;
+            for r in &results {
+                let text = serde_json::to_string_pretty(r)?;
+                fe_core::output::write_atomic(
+                    &out.join("speeds")
+                        .join(drivetrain::studies::speed_file(r.rpm)),
+                    text.as_bytes(),
+                )?;
+            }
+            drivetrain::studies::write_sweep(&out, &results)?;
+            println!("merged {} speeds into {}", results.len(), out.display());
+            Ok(())
+        }
+        Command::Campbell {
+            config,
+            rpm,
+            modes,
+            out,
+            json,
+        } => campbell_cmd(config, &rpm, modes, out, json),
+        Command::Excitations {
+            config,
+            duration,
+            skip,
+            out,
+            json,
+        } => excitations_cmd(config, duration, skip, out, json),
         Command::Simulate {
             config,
             excitation,
@@ -580,5 +719,305 @@ fn run_main_job(config: Option<PathBuf>, out: PathBuf, duration: f64, quiet: boo
         o.duration_s, o.rpm
     );
     simulate_cmd(&cfg, ModelKind::Reduced, &o, Some(&out), false, quiet)?;
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sweep_cmd(
+    config: Option<PathBuf>,
+    rpm: &str,
+    excitation: &str,
+    duration: f64,
+    skip: f64,
+    dt: Option<f64>,
+    jobs: Option<usize>,
+    shard: Option<String>,
+    out: PathBuf,
+    json: bool,
+    quiet: bool,
+) -> Result<()> {
+    use drivetrain::studies::{RpmRange, collect, sweep, write_sweep};
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let range = RpmRange::parse(rpm, 0.25)?;
+    let ex = ExcitationSet::parse(excitation)?;
+    let mut o = SimOptions::from_config(&cfg.model, ex);
+    o.duration_s = duration;
+    o.skip_s = skip;
+    if let Some(v) = dt {
+        o.dt_s = v;
+    }
+    let shard = match shard {
+        None => (0, 1),
+        Some(s) => {
+            let (a, b) = s.split_once('/').context("--shard takes I/N, e.g. 3/10")?;
+            (
+                a.trim().parse::<usize>().context("--shard I")?,
+                b.trim().parse::<usize>().context("--shard N")?,
+            )
+        }
+    };
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let dtm = Drivetrain::build(&cfg)?;
+    let speeds = range.speeds();
+    // check every speed before building the reduced model
+    for &r in &speeds {
+        let mut oo = o.clone();
+        oo.rpm = r;
+        oo.validate(&dtm)?;
+    }
+    let model = dtm.model(ModelKind::Reduced)?;
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(1000)
+    };
+    let rep = sweep(&dtm, &model, &o, &speeds, &out, jobs, shard, &|f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    // join everything finished so far in this folder
+    let results = collect(std::slice::from_ref(&out))?;
+    let complete = results.len() >= speeds.len();
+    if shard.1 == 1 {
+        write_sweep(&out, &results)?;
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"speeds": speeds.len(), "owned": rep.owned, "computed": rep.computed,
+                "skipped": rep.skipped, "wall_seconds": rep.seconds, "jobs": jobs, "complete": complete})
+        );
+    } else {
+        println!(
+            "{} speeds owned, {} computed, {} already finished (skipped), {:.2} s on {jobs} thread(s); {}",
+            rep.owned,
+            rep.computed.len(),
+            rep.skipped.len(),
+            rep.seconds,
+            if shard.1 == 1 {
+                format!("{} written", out.join("sweep.csv").display())
+            } else {
+                "run `drivetrain merge` on the shard folders".into()
+            }
+        );
+    }
+    Ok(())
+}
+
+fn campbell_cmd(
+    config: Option<PathBuf>,
+    rpm: &str,
+    modes: usize,
+    out: Option<PathBuf>,
+    json: bool,
+) -> Result<()> {
+    use drivetrain::studies::{RpmRange, crossings, order_lines};
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let range = RpmRange::parse(rpm, 0.5)?;
+    let dt = Drivetrain::build(&cfg)?;
+    let dir = match &out {
+        Some(p) => Some(drivetrain::output::OutputDir::create(p)?),
+        None => None,
+    };
+    let model = dt.model(ModelKind::Reduced)?;
+    let a = drivetrain::modal::modal(&model, modes)?;
+    let lines = order_lines(&dt)?;
+    let cr = crossings(&a.frequencies_hz, &lines, range.start, range.end);
+    if let Some(d) = dir {
+        let speeds = range.speeds();
+        let mut s = String::from("rpm");
+        for k in 0..a.frequencies_hz.len() {
+            s.push_str(&format!(",mode{}_hz", k + 1));
+        }
+        for l in &lines {
+            s.push_str(&format!(",{}_hz", l.name.replace(' ', "")));
+        }
+        s.push('\n');
+        for r in &speeds {
+            s.push_str(&format!("{r}"));
+            for f in &a.frequencies_hz {
+                s.push_str(&format!(",{f}"));
+            }
+            for l in &lines {
+                s.push_str(&format!(",{}", l.slope_hz_per_rpm * r));
+            }
+            s.push('\n');
+        }
+        fe_core::output::write_atomic(&d.file("campbell.csv"), s.as_bytes())?;
+        let mut c = String::from("mode,frequency_hz,order,rpm\n");
+        for x in &cr {
+            c.push_str(&format!(
+                "{},{},{},{}\n",
+                x.mode, x.frequency_hz, x.order, x.rpm
+            ));
+        }
+        fe_core::output::write_atomic(&d.file("crossings.csv"), c.as_bytes())?;
+        let fmax = a.frequencies_hz.last().copied().unwrap_or(100.0) * 1.1;
+        for ext in ["png", "svg"] {
+            let mut p = fe_core::plot::LinePlot::new(
+                "Campbell diagram (reduced model)",
+                "rotor speed (rpm)",
+                "frequency (Hz)",
+            );
+            for (k, f) in a.frequencies_hz.iter().enumerate() {
+                p = p.series(
+                    &format!("mode {}", k + 1),
+                    vec![(range.start, *f), (range.end, *f)],
+                );
+            }
+            for l in lines
+                .iter()
+                .filter(|l| l.slope_hz_per_rpm * range.start < fmax)
+            {
+                let r1 = range.end.min(fmax / l.slope_hz_per_rpm);
+                p = p.series(
+                    &l.name,
+                    vec![
+                        (range.start, l.slope_hz_per_rpm * range.start),
+                        (r1, l.slope_hz_per_rpm * r1),
+                    ],
+                );
+            }
+            p.write(&d.file(&format!("campbell.{ext}")))?;
+        }
+        d.finish()?;
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"rpm_range": [range.start, range.end], "frequencies_hz": a.frequencies_hz,
+            "orders": lines, "crossings": cr})
+        );
+        return Ok(());
+    }
+    println!(
+        "natural frequencies (Hz, independent of speed: no gyroscopic terms): {:?}",
+        a.frequencies_hz
+            .iter()
+            .map(|f| (f * 100.0).round() / 100.0)
+            .collect::<Vec<_>>()
+    );
+    println!(
+        "{:>6} {:>10} {:>10} {:>9}",
+        "mode", "f (Hz)", "order", "rpm"
+    );
+    for x in &cr {
+        println!(
+            "{:>6} {:>10.2} {:>10} {:>9.3}",
+            x.mode, x.frequency_hz, x.order, x.rpm
+        );
+    }
+    Ok(())
+}
+
+fn excitations_cmd(
+    config: Option<PathBuf>,
+    duration: f64,
+    skip: f64,
+    out: Option<PathBuf>,
+    json: bool,
+) -> Result<()> {
+    use drivetrain::studies::run_source;
+    let cfg = LoadedConfig::load(config.as_deref())?;
+    let dt = Drivetrain::build(&cfg)?;
+    let mut o = SimOptions::from_config(&cfg.model, ExcitationSet::ALL);
+    o.duration_s = duration;
+    o.skip_s = skip;
+    o.validate(&dt)?;
+    let dir = match &out {
+        Some(p) => Some(drivetrain::output::OutputDir::create(p)?),
+        None => None,
+    };
+    let model = dt.model(ModelKind::Reduced)?;
+    let mut sources: Vec<(String, ExcitationSet)> = ExcitationSet::NAMES
+        .iter()
+        .map(|n| Ok((n.to_string(), ExcitationSet::parse(n)?)))
+        .collect::<Result<_>>()?;
+    sources.push(("all".into(), ExcitationSet::ALL));
+    use rayon::prelude::*;
+    let results: Vec<_> = sources
+        .par_iter()
+        .map(|(n, s)| run_source(&dt, &model, &o, n, *s))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    let mut ranking: Vec<(String, f64)> = results
+        .iter()
+        .filter(|(r, _)| r.source != "all")
+        .map(|(r, _)| (r.source.clone(), r.gear4_theta_z_rad))
+        .collect();
+    ranking.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut amps = serde_json::Map::new();
+    for (r, _) in &results {
+        amps.insert(r.source.clone(), serde_json::json!(r.gear4_theta_z_rad));
+    }
+    let heave = results
+        .iter()
+        .find(|(r, _)| r.source == "heave")
+        .map(|(r, _)| r);
+    let summary = serde_json::json!({
+        "amplitudes_rad": amps,
+        "ranking": ranking.iter().map(|r| r.0.clone()).collect::<Vec<_>>(),
+        "rpm": o.rpm, "duration_s": o.duration_s, "skipped_transient_s": o.skip_s,
+        "sources": results.iter().map(|(r, _)| r).collect::<Vec<_>>(),
+        "heave_absolute_amplitudes": heave.map(|h| h.absolute_amplitudes.clone()),
+    });
+    if let Some(d) = dir {
+        for (r, run) in &results {
+            let sub = format!("{}", r.source);
+            let x = run.channel("gear4.theta_z").unwrap_or(&[]);
+            let step = (x.len() / 4000).max(1);
+            let pts: Vec<(f64, f64)> = run
+                .times
+                .iter()
+                .zip(x)
+                .step_by(step)
+                .map(|(t, v)| (*t, *v))
+                .collect();
+            let sp = drivetrain::output::channel_spectrum(run, "gear4.theta_z", o.skip_s)?;
+            let spts: Vec<(f64, f64)> = sp
+                .frequencies_hz
+                .iter()
+                .zip(&sp.amplitudes)
+                .skip(1)
+                .filter(|(f, _)| **f <= 20.0)
+                .map(|(f, a)| (*f, *a))
+                .collect();
+            for ext in ["png", "svg"] {
+                fe_core::plot::LinePlot::new(
+                    &format!("Gear 4 θz under {sub}"),
+                    "time (s)",
+                    "gear 4 θz (rad)",
+                )
+                .series(&sub, pts.clone())
+                .write(&d.file(&format!("{sub}_gear4_theta_z.{ext}")))?;
+                fe_core::plot::LinePlot::new(
+                    &format!("Gear 4 θz spectrum under {sub}"),
+                    "frequency (Hz)",
+                    "amplitude (rad)",
+                )
+                .series(&sub, spts.clone())
+                .log_y(true)
+                .write(&d.file(&format!("{sub}_gear4_theta_z_spectrum.{ext}")))?;
+            }
+        }
+        fe_core::output::write_atomic(
+            &d.file("excitations.json"),
+            serde_json::to_string_pretty(&summary)?.as_bytes(),
+        )?;
+        d.finish()?;
+    }
+    if json {
+        println!("{summary}");
+        return Ok(());
+    }
+    println!(
+        "gear 4 θz amplitude at {} rpm ({} s, first {} s skipped):",
+        o.rpm, o.duration_s, o.skip_s
+    );
+    for (i, (n, a)) in ranking.iter().enumerate() {
+        println!("{:>3}. {:<6} {:.4e} rad", i + 1, n, a);
+    }
+    if let Some((r, _)) = results.iter().find(|(r, _)| r.source == "all") {
+        println!("     all    {:.4e} rad", r.gear4_theta_z_rad);
+    }
     Ok(())
 }

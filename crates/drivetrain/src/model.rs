@@ -839,7 +839,7 @@ impl Drivetrain {
         // generator spring and inertias
         let genc = &c.generator;
         let mut kg = [0.0; 6];
-        kg[5] = genc.torsional_stiffness_n_m_per_rad;
+        kg[5] = genc.torsional_stiffness_n_m_per_rad * cal.generator_stiffness_scale;
         let mut cg = [0.0; 6];
         cg[5] = genc.torsional_damping_n_m_s_per_rad;
         b.elements.push(Box::new(SpringDamper::to_ground(

@@ -1,0 +1,495 @@
+//! The paper's studies as library functions: speed sweeps (Fig. 8), the
+//! critical-speed (Campbell) map (Fig. 9) and the effect and ranking of
+//! each excitation source (Tables 4 and 5, Figs. 12–17).
+//!
+//! # Sweeps
+//! One simulation of the reduced model per rotor speed; speeds run in
+//! parallel (rayon, `jobs` threads; each run is sequential). Every speed's
+//! result is written atomically to `DIR/speeds/rpm_<rpm>.json` as soon as
+//! it finishes, and a speed whose file exists is not recomputed, so an
+//! interrupted sweep resumes where it stopped. `shard = (i, n)` takes every
+//! n-th speed starting at the i-th (cluster job arrays); [`collect`] joins
+//! the files of several shard folders.
+//!
+//! # Campbell map
+//! The model has no speed-dependent terms (no gyroscopic or centripetal
+//! stiffening, paper §2.3), so its natural frequencies do not change with
+//! speed and no mode tracking is needed: the map is the set of horizontal
+//! mode lines against the mesh-frequency order lines, and a crossing speed
+//! is `rpm = f_k / (order slope)`.
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::DrivetrainError;
+use crate::model::{Drivetrain, LinearModel};
+use crate::simulate::{ExcitationSet, SimOptions, SimResult, platform_motion, simulate};
+
+type Res<T> = Result<T, DrivetrainError>;
+
+/// A closed range of rotor speeds `start:end:step` (rpm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RpmRange {
+    /// First speed (rpm).
+    pub start: f64,
+    /// Last speed (rpm), included when on the grid.
+    pub end: f64,
+    /// Step (rpm).
+    pub step: f64,
+}
+
+impl RpmRange {
+    /// Parse `start:end:step` or `start:end` (step `default_step`).
+    pub fn parse(s: &str, default_step: f64) -> Res<Self> {
+        let parts: Vec<&str> = s.split(':').collect();
+        let num = |p: &str| -> Res<f64> {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| DrivetrainError::Config(format!("--rpm {s}: `{p}` is not a number")))
+        };
+        let (start, end, step) = match parts.as_slice() {
+            [a, b] => (num(a)?, num(b)?, default_step),
+            [a, b, c] => (num(a)?, num(b)?, num(c)?),
+            _ => {
+                return Err(DrivetrainError::Config(format!(
+                    "--rpm {s}: expected start:end:step (rpm)"
+                )));
+            }
+        };
+        if !(start > 0.0 && end >= start && step > 0.0 && start.is_finite() && end.is_finite()) {
+            return Err(DrivetrainError::Config(format!(
+                "--rpm {s}: need 0 < start ≤ end and step > 0"
+            )));
+        }
+        if (end - start) / step > 1e6 {
+            return Err(DrivetrainError::Config(format!(
+                "--rpm {s}: more than a million speeds"
+            )));
+        }
+        Ok(RpmRange { start, end, step })
+    }
+
+    /// The speeds of the range (rounded to 1e-9 rpm).
+    pub fn speeds(&self) -> Vec<f64> {
+        let n = ((self.end - self.start) / self.step + 1e-9).floor() as usize;
+        (0..=n)
+            .map(|i| ((self.start + i as f64 * self.step) * 1e9).round() / 1e9)
+            .collect()
+    }
+}
+
+/// The result of one speed of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpeedResult {
+    /// Rotor speed (rpm).
+    pub rpm: f64,
+    /// Amplitude (half the peak-to-peak after the transient) of every
+    /// channel (m, rad, N).
+    pub amplitudes: BTreeMap<String, f64>,
+    /// Mean of every channel.
+    pub means: BTreeMap<String, f64>,
+    /// Mesh frequencies at this speed `[f_p, f_e12, f_e34]` (Hz).
+    pub mesh_frequencies_hz: [f64; 3],
+    /// Excitations used.
+    pub excitation: String,
+    /// Simulated time and skipped transient (s).
+    pub duration_s: f64,
+    /// Skipped start-up transient (s).
+    pub skip_s: f64,
+    /// Time step (s).
+    pub dt_s: f64,
+}
+
+/// File name of a speed's result.
+pub fn speed_file(rpm: f64) -> String {
+    format!("rpm_{rpm:010.5}.json")
+}
+
+/// Amplitudes and means of a run after `skip_s`.
+fn amplitudes(r: &SimResult, skip_s: f64) -> Res<(BTreeMap<String, f64>, BTreeMap<String, f64>)> {
+    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let mut a = BTreeMap::new();
+    let mut m = BTreeMap::new();
+    for (name, x) in r.names.iter().zip(&r.channels) {
+        let y = x.get(k0..).filter(|y| !y.is_empty()).ok_or_else(|| {
+            DrivetrainError::Model(format!("channel {name}: nothing left after the transient"))
+        })?;
+        let (lo, hi) = y
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        a.insert(name.clone(), 0.5 * (hi - lo));
+        m.insert(name.clone(), y.iter().sum::<f64>() / y.len() as f64);
+    }
+    Ok((a, m))
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepReport {
+    /// Speeds this shard owns.
+    pub owned: usize,
+    /// Speeds computed now.
+    pub computed: Vec<f64>,
+    /// Speeds found finished and skipped.
+    pub skipped: Vec<f64>,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+/// Run (or resume) a sweep into `dir/speeds/`.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep(
+    dt: &Drivetrain,
+    model: &LinearModel,
+    template: &SimOptions,
+    speeds: &[f64],
+    dir: &Path,
+    jobs: usize,
+    shard: (usize, usize),
+    progress: &(dyn Fn(f64) + Sync),
+) -> Res<SweepReport> {
+    let (si, sn) = shard;
+    if sn == 0 || si >= sn {
+        return Err(DrivetrainError::Config(format!(
+            "--shard {}/{sn}: need 0 ≤ I < N",
+            si
+        )));
+    }
+    // validate every speed before computing anything
+    for &rpm in speeds {
+        let mut o = template.clone();
+        o.rpm = rpm;
+        o.validate(dt)?;
+    }
+    let sdir = dir.join("speeds");
+    std::fs::create_dir_all(&sdir)
+        .map_err(|e| DrivetrainError::Config(format!("{}: {e}", sdir.display())))?;
+    let owned: Vec<f64> = speeds
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % sn == si)
+        .map(|(_, s)| *s)
+        .collect();
+    let t0 = std::time::Instant::now();
+    let (skipped, todo): (Vec<f64>, Vec<f64>) = owned
+        .iter()
+        .partition(|&&rpm| read_speed(&sdir.join(speed_file(rpm))).is_some());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| DrivetrainError::Model(format!("thread pool: {e}")))?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let n_todo = todo.len().max(1);
+    let results: Vec<Res<f64>> = pool.install(|| {
+        todo.par_iter()
+            .map(|&rpm| {
+                let mut o = template.clone();
+                o.rpm = rpm;
+                let r = simulate(dt, model, &o, &mut |_| {})?;
+                let (amplitudes, means) = amplitudes(&r, o.skip_s)?;
+                let mf = dt
+                    .gearbox
+                    .mesh_frequencies_hz(rpm)
+                    .map_err(|e| DrivetrainError::Config(e.to_string()))?;
+                let res = SpeedResult {
+                    rpm,
+                    amplitudes,
+                    means,
+                    mesh_frequencies_hz: mf,
+                    excitation: o.excitation.label(),
+                    duration_s: o.duration_s,
+                    skip_s: o.skip_s,
+                    dt_s: o.dt_s,
+                };
+                let text = serde_json::to_string_pretty(&res)
+                    .map_err(|e| DrivetrainError::Model(e.to_string()))?;
+                fe_core::output::write_atomic(&sdir.join(speed_file(rpm)), text.as_bytes())?;
+                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(k as f64 / n_todo as f64);
+                Ok(rpm)
+            })
+            .collect()
+    });
+    let mut computed = Vec::new();
+    for r in results {
+        computed.push(r?);
+    }
+    Ok(SweepReport {
+        owned: owned.len(),
+        computed,
+        skipped,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+fn read_speed(p: &Path) -> Option<SpeedResult> {
+    let text = std::fs::read_to_string(p).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Join the speed results of one or more sweep folders (shards), sorted by
+/// speed; the same speed in two folders must carry the same result.
+pub fn collect(dirs: &[PathBuf]) -> Res<Vec<SpeedResult>> {
+    let mut all: BTreeMap<u64, SpeedResult> = BTreeMap::new();
+    for d in dirs {
+        let sdir = d.join("speeds");
+        let rd = std::fs::read_dir(&sdir).map_err(|e| {
+            DrivetrainError::Config(format!("{}: not a sweep folder ({e})", d.display()))
+        })?;
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.extension().and_then(|x| x.to_str()) != Some("json") {
+                continue;
+            }
+            let r = read_speed(&p).ok_or_else(|| {
+                DrivetrainError::Config(format!("{}: not a speed result", p.display()))
+            })?;
+            let key = (r.rpm * 1e6).round() as u64;
+            if let Some(old) = all.get(&key) {
+                if old != &r {
+                    return Err(DrivetrainError::Config(format!(
+                        "{}: {} rpm differs from the same speed in another folder",
+                        p.display(),
+                        r.rpm
+                    )));
+                }
+            }
+            all.insert(key, r);
+        }
+    }
+    Ok(all.into_values().collect())
+}
+
+/// Write `sweep.csv` (rpm, mesh frequencies, every channel's amplitude)
+/// and the amplitude-against-speed plots of gear 4 and the sun in x, y and
+/// θz (the paper's Fig. 8) into `dir`.
+pub fn write_sweep(dir: &Path, results: &[SpeedResult]) -> Res<()> {
+    let Some(first) = results.first() else {
+        return Err(DrivetrainError::Config("no speed results to write".into()));
+    };
+    let names: Vec<&String> = first.amplitudes.keys().collect();
+    let mut s = String::from("rpm,f_p_hz,f_e12_hz,f_e34_hz");
+    for n in &names {
+        s.push(',');
+        s.push_str(n);
+    }
+    s.push('\n');
+    for r in results {
+        s.push_str(&format!(
+            "{},{},{},{}",
+            r.rpm, r.mesh_frequencies_hz[0], r.mesh_frequencies_hz[1], r.mesh_frequencies_hz[2]
+        ));
+        for n in &names {
+            s.push_str(&format!(
+                ",{:e}",
+                r.amplitudes.get(*n).copied().unwrap_or(f64::NAN)
+            ));
+        }
+        s.push('\n');
+    }
+    fe_core::output::write_atomic(&dir.join("sweep.csv"), s.as_bytes())?;
+    for (node, label) in [("gear4", "Gear 4"), ("sun", "Sun gear")] {
+        for (d, unit) in [("x", "m"), ("y", "m"), ("theta_z", "rad")] {
+            let ch = format!("{node}.{d}");
+            let pts: Vec<(f64, f64)> = results
+                .iter()
+                .filter_map(|r| r.amplitudes.get(&ch).map(|a| (r.rpm, *a)))
+                .collect();
+            for ext in ["png", "svg"] {
+                fe_core::plot::LinePlot::new(
+                    &format!("{label} {d} amplitude against rotor speed"),
+                    "rotor speed (rpm)",
+                    &format!("amplitude ({unit})"),
+                )
+                .series(&ch, pts.clone())
+                .log_y(true)
+                .write(&dir.join(format!("sweep_{node}_{d}.{ext}")))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A mesh-frequency order line: frequency `slope_hz_per_rpm · rpm`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OrderLine {
+    /// Name (`f_e12`, `2 f_e12`, `3P`, …).
+    pub name: String,
+    /// Slope (Hz per rpm).
+    pub slope_hz_per_rpm: f64,
+}
+
+/// A crossing of a natural frequency with an order line.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Crossing {
+    /// Mode (1-based).
+    pub mode: usize,
+    /// Natural frequency (Hz).
+    pub frequency_hz: f64,
+    /// Order line.
+    pub order: String,
+    /// Rotor speed of the crossing (rpm).
+    pub rpm: f64,
+}
+
+/// The order lines of the paper's Fig. 9: rotor harmonics 1P, 3P, the
+/// planetary mesh frequency and the two parallel-stage mesh frequencies
+/// with their 2nd and 3rd harmonics.
+pub fn order_lines(dt: &Drivetrain) -> Res<Vec<OrderLine>> {
+    let f = dt
+        .gearbox
+        .mesh_frequencies_hz(1.0)
+        .map_err(|e| DrivetrainError::Config(e.to_string()))?;
+    let mut v = vec![
+        OrderLine {
+            name: "1P".into(),
+            slope_hz_per_rpm: 1.0 / 60.0,
+        },
+        OrderLine {
+            name: "3P".into(),
+            slope_hz_per_rpm: 3.0 / 60.0,
+        },
+    ];
+    for (name, s) in [("f_p", f[0]), ("f_e12", f[1]), ("f_e34", f[2])] {
+        for h in 1..=3 {
+            let n = if h == 1 {
+                name.to_string()
+            } else {
+                format!("{h} {name}")
+            };
+            v.push(OrderLine {
+                name: n,
+                slope_hz_per_rpm: h as f64 * s,
+            });
+        }
+    }
+    Ok(v)
+}
+
+/// Crossings of `frequencies` with `lines` inside `[lo, hi]` rpm.
+pub fn crossings(frequencies: &[f64], lines: &[OrderLine], lo: f64, hi: f64) -> Vec<Crossing> {
+    let mut out = Vec::new();
+    for (k, &f) in frequencies.iter().enumerate() {
+        for l in lines {
+            let rpm = f / l.slope_hz_per_rpm;
+            if rpm >= lo - 1e-9 && rpm <= hi + 1e-9 {
+                out.push(Crossing {
+                    mode: k + 1,
+                    frequency_hz: f,
+                    order: l.name.clone(),
+                    rpm,
+                });
+            }
+        }
+    }
+    out.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+    out
+}
+
+/// Local maxima of `y(x)` whose value exceeds both neighbours, largest
+/// first, as `(x, y)`.
+pub fn peaks(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut p: Vec<(f64, f64)> = points
+        .windows(3)
+        .filter(|w| w[1].1 > w[0].1 && w[1].1 > w[2].1)
+        .map(|w| w[1])
+        .collect();
+    p.sort_by(|a, b| b.1.total_cmp(&a.1));
+    p
+}
+
+/// One source's result in the excitation study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SourceResult {
+    /// Source name (`tvms`, …, `all`).
+    pub source: String,
+    /// Gear 4 θz amplitude (rad).
+    pub gear4_theta_z_rad: f64,
+    /// Largest spectral lines of gear 4 θz (Hz, rad).
+    pub lines: Vec<fe_core::signal::SpectralLine>,
+    /// Amplitude of every gear channel (relative to the nacelle).
+    pub amplitudes: BTreeMap<String, f64>,
+    /// Absolute amplitudes (relative motion plus the rigid platform motion
+    /// of the node) of every gear channel.
+    pub absolute_amplitudes: BTreeMap<String, f64>,
+}
+
+/// Run one source (or a set) at the template's speed and summarize it.
+pub fn run_source(
+    dt: &Drivetrain,
+    model: &LinearModel,
+    template: &SimOptions,
+    name: &str,
+    set: ExcitationSet,
+) -> Res<(SourceResult, SimResult)> {
+    let mut o = template.clone();
+    o.excitation = set;
+    let r = simulate(dt, model, &o, &mut |_| {})?;
+    let (amps, _) = amplitudes(&r, o.skip_s)?;
+    let s = fe_core::signal::summarize(
+        r.channel("gear4.theta_z").unwrap_or(&[]),
+        r.dt_out,
+        o.skip_s,
+        8,
+        0.02,
+    )
+    .map_err(|e| DrivetrainError::Model(format!("gear4.theta_z: {e}")))?;
+    // absolute motion: add the rigid platform motion of each gear node
+    let motion = platform_motion(&dt.config, &set);
+    let reference = dt.platform_reference();
+    let mut abs = BTreeMap::new();
+    let k0 = ((o.skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    for (ci, name) in r.names.iter().enumerate() {
+        let Some((node_name, dof)) = name.rsplit_once('.') else {
+            continue;
+        };
+        let Some(node) = dt.node(node_name) else {
+            continue;
+        };
+        let Some(d) = crate::model::DOF_NAMES.iter().position(|n| *n == dof) else {
+            continue;
+        };
+        let x = dt.positions[node];
+        let rho = [
+            x[0] - reference[0],
+            x[1] - reference[1],
+            x[2] - reference[2],
+        ];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (k, t) in r.times.iter().enumerate().skip(k0) {
+            let g = motion
+                .state(*t)
+                .map_err(|e| DrivetrainError::Model(format!("platform: {e}")))?
+                .displacement;
+            let rigid = if d < 3 {
+                let th = [g[3], g[4], g[5]];
+                let c = [
+                    th[1] * rho[2] - th[2] * rho[1],
+                    th[2] * rho[0] - th[0] * rho[2],
+                    th[0] * rho[1] - th[1] * rho[0],
+                ];
+                g[d] + c[d]
+            } else {
+                g[d]
+            };
+            let v = r.channels[ci][k] + rigid;
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        abs.insert(name.clone(), 0.5 * (hi - lo));
+    }
+    Ok((
+        SourceResult {
+            source: name.to_string(),
+            gear4_theta_z_rad: s.amplitude,
+            lines: s.lines,
+            amplitudes: amps,
+            absolute_amplitudes: abs,
+        },
+        r,
+    ))
+}

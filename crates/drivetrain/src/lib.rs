@@ -22,6 +22,7 @@ pub mod studies;
 pub mod validation;
 pub mod validation_cms;
 pub mod validation_paper;
+pub mod validation_studies;
 
 pub use error::DrivetrainError;
 pub use fe_model::FeModel;

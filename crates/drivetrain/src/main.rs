@@ -159,7 +159,7 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
         /// Simulated time per source (s).
-        #[arg(long, default_value_t = 25.0)]
+        #[arg(long, default_value_t = 45.0)]
         duration: f64,
         /// Start-up transient skipped (s).
         #[arg(long, default_value_t = 5.0)]

@@ -19,6 +19,7 @@ pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, Str
         "drivetrain/fe-modal" => Some(fe_modal(dir)),
         "drivetrain/shaft-modes" => Some(shaft_modes(dir)),
         "drivetrain/paper-1p5mw" => Some(crate::validation_paper::run(dir)),
+        "drivetrain/paper-studies" => Some(crate::validation_studies::run(dir)),
         r if r.starts_with("drivetrain/cms-") => crate::validation_cms::run(r, dir),
         _ => None,
     }

@@ -215,3 +215,215 @@ fn simulate_writes_a_complete_folder_and_one_json_object() {
     assert!(header.starts_with("time_s,sun.x,"), "{header}");
     assert!(header.contains("mesh.planet3-ring.force"));
 }
+
+fn sweep_cmd(out: &Path) -> Command {
+    let mut c = bin();
+    c.args([
+        "sweep",
+        "--rpm",
+        "14:18:0.5",
+        "--duration",
+        "0.3",
+        "--skip",
+        "0.1",
+        "--jobs",
+        "1",
+        "--json",
+        "--quiet",
+        "--out",
+    ])
+    .arg(out);
+    c
+}
+
+fn speed_files(dir: &Path) -> Vec<(String, String)> {
+    let mut v: Vec<(String, String)> = std::fs::read_dir(dir.join("speeds"))
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .map(|e| {
+                    (
+                        e.file_name().to_string_lossy().into_owned(),
+                        std::fs::read_to_string(e.path()).unwrap_or_default(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// The same speeds with the same results. Numbers are compared to 1e-12
+/// relative: two processes may differ in the last bit because the SIMD
+/// kernels of the dense linear algebra (faer/gemm) split a product
+/// differently for differently aligned buffers.
+fn same_results(a: &[(String, String)], b: &[(String, String)]) {
+    assert_eq!(
+        a.iter().map(|x| &x.0).collect::<Vec<_>>(),
+        b.iter().map(|x| &x.0).collect::<Vec<_>>()
+    );
+    fn cmp(x: &serde_json::Value, y: &serde_json::Value, at: &str) {
+        match (x, y) {
+            (serde_json::Value::Object(p), serde_json::Value::Object(q)) => {
+                assert_eq!(p.len(), q.len(), "{at}");
+                for (k, v) in p {
+                    cmp(v, &q[k], &format!("{at}.{k}"));
+                }
+            }
+            (serde_json::Value::Array(p), serde_json::Value::Array(q)) => {
+                assert_eq!(p.len(), q.len(), "{at}");
+                for (i, (v, w)) in p.iter().zip(q).enumerate() {
+                    cmp(v, w, &format!("{at}[{i}]"));
+                }
+            }
+            (serde_json::Value::Number(p), serde_json::Value::Number(q)) => {
+                let (p, q) = (p.as_f64().unwrap(), q.as_f64().unwrap());
+                assert!(
+                    (p - q).abs() <= 1e-12 * p.abs().max(q.abs()),
+                    "{at}: {p} vs {q}"
+                );
+            }
+            _ => assert_eq!(x, y, "{at}"),
+        }
+    }
+    for ((name, ta), (_, tb)) in a.iter().zip(b) {
+        let va: serde_json::Value = serde_json::from_str(ta).unwrap();
+        let vb: serde_json::Value = serde_json::from_str(tb).unwrap();
+        cmp(&va, &vb, name);
+    }
+}
+
+#[test]
+fn interrupted_sweep_resumes_and_matches_an_uninterrupted_one() {
+    let dir = scratch("resume");
+    let full = dir.join("uninterrupted");
+    let v = json(&sweep_cmd(&full).output().unwrap());
+    assert_eq!(v["computed"].as_array().unwrap().len(), 9);
+    let reference = speed_files(&full);
+    assert_eq!(reference.len(), 9);
+    // start again elsewhere and kill it (SIGKILL) once some speeds are done
+    let part = dir.join("interrupted");
+    let mut child = sweep_cmd(&part)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    loop {
+        let n = speed_files(&part).len();
+        if n >= 2 || t0.elapsed().as_secs() > 300 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let done_before: Vec<String> = speed_files(&part).into_iter().map(|f| f.0).collect();
+    assert!(
+        !done_before.is_empty() && done_before.len() < 9,
+        "killed after {} speeds",
+        done_before.len()
+    );
+    // no half-written file: every file present parses
+    for (name, text) in speed_files(&part) {
+        assert!(
+            serde_json::from_str::<serde_json::Value>(&text).is_ok(),
+            "{name} is not complete"
+        );
+    }
+    let v = json(&sweep_cmd(&part).output().unwrap());
+    let computed: Vec<f64> = v["computed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let skipped: Vec<f64> = v["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(
+        skipped.len(),
+        done_before.len(),
+        "finished speeds are skipped"
+    );
+    assert_eq!(
+        computed.len() + skipped.len(),
+        9,
+        "every speed exactly once"
+    );
+    for c in &computed {
+        assert!(!skipped.contains(c));
+    }
+    same_results(&speed_files(&part), &reference);
+    assert!(part.join("sweep.csv").is_file());
+}
+
+#[test]
+fn shards_merge_into_the_whole_sweep() {
+    let dir = scratch("shards");
+    let whole = dir.join("whole");
+    json(&sweep_cmd(&whole).output().unwrap());
+    let mut shard_dirs = Vec::new();
+    for i in 0..3 {
+        let d = dir.join(format!("shard{i}"));
+        let v = json(
+            &sweep_cmd(&d)
+                .args(["--shard", &format!("{i}/3")])
+                .output()
+                .unwrap(),
+        );
+        assert_eq!(v["owned"].as_u64().unwrap(), 3);
+        shard_dirs.push(d);
+    }
+    let merged = dir.join("merged");
+    let out = bin()
+        .arg("merge")
+        .args(&shard_dirs)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    same_results(&speed_files(&merged), &speed_files(&whole));
+}
+
+#[test]
+fn excitations_json_has_amplitudes_and_ranking() {
+    let v = json(
+        &bin()
+            .args(["excitations", "--duration", "12", "--skip", "1", "--json"])
+            .output()
+            .unwrap(),
+    );
+    for k in ["tvms", "wt", "ws", "ts", "pitch", "surge", "heave", "all"] {
+        assert!(v["amplitudes_rad"][k].as_f64().unwrap() >= 0.0, "{k}");
+    }
+    assert_eq!(v["ranking"].as_array().unwrap().len(), 7);
+    let y = v["heave_absolute_amplitudes"]["gear4.y"].as_f64().unwrap();
+    // absolute vertical motion under heave = the 0.3 m heave amplitude (paper
+    // Table 4); 11 s after the transient hold more than one 0.1 Hz period
+    assert!((y - 0.3).abs() < 1e-3, "{y}");
+}
+
+#[test]
+fn campbell_lists_crossings() {
+    let v = json(
+        &bin()
+            .args(["campbell", "--rpm", "5:20", "--json"])
+            .output()
+            .unwrap(),
+    );
+    let cr = v["crossings"].as_array().unwrap();
+    assert!(!cr.is_empty());
+    for c in cr {
+        let r = c["rpm"].as_f64().unwrap();
+        assert!((5.0..=20.0).contains(&r));
+    }
+}

@@ -13,6 +13,19 @@ use std::path::Path;
 
 use crate::fe_model::FeModel;
 
+static PLOT_DIR: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+
+/// Ask the runners to write the plots of the paper report into `dir`
+/// (`cargo xtask validate` does; without it no plots are written).
+pub fn set_plot_dir(dir: std::path::PathBuf) {
+    let _ = PLOT_DIR.set(dir);
+}
+
+/// The plot folder set by [`set_plot_dir`].
+pub fn plot_dir() -> Option<&'static Path> {
+    PLOT_DIR.get().map(|p| p.as_path())
+}
+
 /// Run a `drivetrain/...` case; `None` for other runners.
 pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
     match runner {

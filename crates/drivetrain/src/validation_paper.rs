@@ -94,6 +94,26 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         }
     }
     out.insert("tvms_strongest_mesh_line_hz".into(), best.0);
+    if let Some(pd) = crate::validation::plot_dir() {
+        std::fs::create_dir_all(&pd).map_err(|x| x.to_string())?;
+        let pts: Vec<(f64, f64)> = sp
+            .frequencies_hz
+            .iter()
+            .zip(&sp.amplitudes)
+            .skip(1)
+            .filter(|(f, _)| **f <= 1000.0)
+            .map(|(f, a)| (*f, *a))
+            .collect();
+        fe_core::plot::LinePlot::new(
+            "Gear 4 θz spectrum under TVMS (17.2 rpm)",
+            "frequency (Hz)",
+            "amplitude (rad)",
+        )
+        .series("gear4.theta_z", pts)
+        .log_y(true)
+        .write(&pd.join("spectrum_tvms.png"))
+        .map_err(|x| x.to_string())?;
+    }
     // reduced against full, short TVMS run
     let mut o2 = o.clone();
     o2.duration_s = inp.full_duration_s;

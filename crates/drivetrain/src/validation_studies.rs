@@ -184,6 +184,73 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         let h = amplitude_near(&s, 2.0 * main.frequency_hz, 0.03).map_or(0.0, |x| x.amplitude);
         out.insert(format!("{n}_2f_over_f"), h / main.amplitude);
     }
+    // Table 4: absolute amplitudes of every gear under heave (reported)
+    if let Some((h, _)) = runs.iter().find(|(r, _)| r.source == "heave") {
+        for (k, v) in &h.absolute_amplitudes {
+            out.insert(format!("heave_abs.{k}"), *v);
+        }
+    }
+    // plots for the report (when xtask asks for them)
+    if let Some(pd) = crate::validation::plot_dir() {
+        std::fs::create_dir_all(&pd).map_err(|x| x.to_string())?;
+        let pl = |name: &str,
+                  t: &str,
+                  xl: &str,
+                  yl: &str,
+                  pts: Vec<(f64, f64)>,
+                  log: bool|
+         -> Result<(), String> {
+            fe_core::plot::LinePlot::new(t, xl, yl)
+                .series(name, pts)
+                .log_y(log)
+                .write(&pd.join(format!("{name}.png")))
+                .map_err(|x| x.to_string())
+        };
+        pl(
+            "sweep_gear4_theta_z",
+            "Gear 4 θz amplitude against rotor speed (TVMS)",
+            "rotor speed (rpm)",
+            "amplitude (rad)",
+            pts.clone(),
+            true,
+        )?;
+        let sun: Vec<(f64, f64)> = results
+            .iter()
+            .map(|r| {
+                (
+                    r.rpm,
+                    r.amplitudes.get("sun.theta_z").copied().unwrap_or(0.0),
+                )
+            })
+            .collect();
+        pl(
+            "sweep_sun_theta_z",
+            "Sun θz amplitude against rotor speed (TVMS)",
+            "rotor speed (rpm)",
+            "amplitude (rad)",
+            sun,
+            true,
+        )?;
+        for n in &names {
+            let sp = spec(n)?;
+            let pts: Vec<(f64, f64)> = sp
+                .frequencies_hz
+                .iter()
+                .zip(&sp.amplitudes)
+                .skip(1)
+                .filter(|(f, _)| **f <= if *n == "tvms" { 1000.0 } else { 10.0 })
+                .map(|(f, a)| (*f, *a))
+                .collect();
+            pl(
+                &format!("spectrum_{n}"),
+                &format!("Gear 4 θz spectrum under {n}"),
+                "frequency (Hz)",
+                "amplitude (rad)",
+                pts,
+                true,
+            )?;
+        }
+    }
     let s = spec("all")?;
     out.insert(
         "all_line_hz".into(),

@@ -95,7 +95,7 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     }
     out.insert("tvms_strongest_mesh_line_hz".into(), best.0);
     if let Some(pd) = crate::validation::plot_dir() {
-        std::fs::create_dir_all(&pd).map_err(|x| x.to_string())?;
+        std::fs::create_dir_all(pd).map_err(|x| x.to_string())?;
         let pts: Vec<(f64, f64)> = sp
             .frequencies_hz
             .iter()

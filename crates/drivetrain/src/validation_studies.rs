@@ -192,7 +192,7 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     }
     // plots for the report (when xtask asks for them)
     if let Some(pd) = crate::validation::plot_dir() {
-        std::fs::create_dir_all(&pd).map_err(|x| x.to_string())?;
+        std::fs::create_dir_all(pd).map_err(|x| x.to_string())?;
         let pl = |name: &str,
                   t: &str,
                   xl: &str,

@@ -962,7 +962,7 @@ fn excitations_cmd(
     });
     if let Some(d) = dir {
         for (r, run) in &results {
-            let sub = format!("{}", r.source);
+            let sub = r.source.clone();
             let x = run.channel("gear4.theta_z").unwrap_or(&[]);
             let step = (x.len() / 4000).max(1);
             let pts: Vec<(f64, f64)> = run

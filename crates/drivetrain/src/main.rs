@@ -75,6 +75,10 @@ enum Command {
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Write the mode shapes (shafts, carrier and ring shells) as VTK
+        /// `.vtu` files for ParaView into this folder.
+        #[arg(long)]
+        vtk: Option<PathBuf>,
     },
     /// Speeds, ratios, mesh frequencies and mesh stiffness of the gear train.
     Gears {
@@ -265,7 +269,8 @@ fn run(cli: Cli) -> Result<()> {
             model,
             modes,
             json,
-        } => modal_cmd(config, model, modes, json),
+            vtk,
+        } => modal_cmd(config, model, modes, json, vtk),
         Command::Gears { config, rpm, json } => gears_cmd(config, rpm, json),
         Command::Sweep {
             config,
@@ -452,7 +457,13 @@ fn kind_name(k: ModelKind) -> &'static str {
     k.name()
 }
 
-fn modal_cmd(config: Option<PathBuf>, model: ModelArg, modes: usize, json: bool) -> Result<()> {
+fn modal_cmd(
+    config: Option<PathBuf>,
+    model: ModelArg,
+    modes: usize,
+    json: bool,
+    vtk: Option<PathBuf>,
+) -> Result<()> {
     use drivetrain::modal::{mac_pairing, modal};
     if modes == 0 {
         bail!("--modes must be at least 1");
@@ -464,11 +475,37 @@ fn modal_cmd(config: Option<PathBuf>, model: ModelArg, modes: usize, json: bool)
         ModelArg::Full => vec![ModelKind::Full],
         ModelArg::Both => vec![ModelKind::Reduced, ModelKind::Full],
     };
+    let vdir = match &vtk {
+        Some(p) => Some(drivetrain::output::OutputDir::create(p)?),
+        None => None,
+    };
     let mut results = Vec::new();
     for k in &kinds {
         let lm = dt.model(*k)?;
         let a = modal(&lm, modes)?;
+        if let Some(d) = &vdir {
+            let mesh = dt.visual_mesh();
+            let mut fields = Vec::new();
+            for (i, phi) in a.result.modes.iter().enumerate() {
+                let s = lm.recovery.nodal(phi)?;
+                let mut v = s.system;
+                for c in s.components {
+                    v.extend(c);
+                }
+                fields.push(fe_io::NodalField::from_dofs(
+                    format!("mode{:02}_{:.3}Hz", i + 1, a.frequencies_hz[i]),
+                    v,
+                ));
+            }
+            fe_io::write_vtu(&mesh, &fields, d.file(&format!("{}.vtu", kind_name(*k))))?;
+        }
         results.push((lm.build_seconds, a));
+    }
+    if let Some(d) = vdir {
+        let p = d.finish()?;
+        if !json {
+            eprintln!("wrote mode shapes to {}", p.display());
+        }
     }
     let pairs = if results.len() == 2 {
         Some(mac_pairing(&results[0].1, &results[1].1)?)
@@ -712,7 +749,7 @@ fn run_main_job(config: Option<PathBuf>, out: PathBuf, duration: f64, quiet: boo
         o.skip_s = 0.2 * o.duration_s;
     }
     println!("== modal analysis (reduced model) ==");
-    modal_cmd(config.clone(), ModelArg::Reduced, 12, false)?;
+    modal_cmd(config.clone(), ModelArg::Reduced, 12, false, None)?;
     println!();
     println!(
         "== simulation: all excitations, {} s at {} rpm ==",

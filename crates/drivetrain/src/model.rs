@@ -102,7 +102,11 @@ pub struct MeshInfo {
 }
 
 /// A component (carrier or ring) after its multi-point constraints.
+#[derive(Clone)]
 struct Component {
+    /// Its shell mesh and free-DOF map (for mode-shape recovery).
+    mesh: Mesh,
+    dofs: DofMap,
     name: &'static str,
     cc: ConstrainedComponent,
     /// Component coordinates of the reference DOFs (6 per reference, in order).
@@ -116,6 +120,7 @@ struct Component {
 /// An unreduced component seen as a substructure (boundary first, then
 /// interior, no reduction): used to assemble the full model through the
 /// same path as the reduced one.
+#[derive(Clone)]
 struct FullPart {
     boundary: Vec<usize>,
     order: Vec<usize>,
@@ -208,6 +213,72 @@ pub struct LinearModel {
     pub mesh_alpha: Vec<Vec<(usize, f64)>>,
     /// Seconds spent building (reductions included).
     pub build_seconds: f64,
+    /// What is needed to recover the shapes of every node from the model's
+    /// coordinates.
+    pub recovery: Recovery,
+}
+
+/// Recovery of nodal displacements from model coordinates.
+#[derive(Clone)]
+pub struct Recovery {
+    /// Level-2 reduction (reduced model only).
+    level2: Option<CraigBampton>,
+    system: ReducedSystem,
+    parts: Vec<PartRecovery>,
+    components: Vec<Component>,
+}
+
+#[derive(Clone)]
+enum PartRecovery {
+    Full(FullPart),
+    Cb(CraigBampton),
+}
+
+impl std::fmt::Debug for Recovery {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recovery")
+            .field("system_coordinates", &self.system.n())
+            .finish()
+    }
+}
+
+/// Nodal 6-DOF values of every node: system nodes, then each component's mesh nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodalShape {
+    /// System nodes (node-major, 6 per node).
+    pub system: Vec<f64>,
+    /// Per component (carrier, ring): node-major, 6 per mesh node.
+    pub components: Vec<Vec<f64>>,
+}
+
+impl Recovery {
+    /// Nodal values of a model vector `x` (m, rad).
+    pub fn nodal(&self, x: &[f64]) -> Res<NodalShape> {
+        let e = |m: String| DrivetrainError::Model(format!("shape recovery: {m}"));
+        let sysx = match &self.level2 {
+            Some(cb) => cb.recover(x).map_err(|x| e(x.to_string()))?,
+            None => x.to_vec(),
+        };
+        let system = self
+            .system
+            .dofs()
+            .expand(&sysx[..self.system.dofs().n_free()])
+            .map_err(|x| e(x.to_string()))?;
+        let mut components = Vec::new();
+        for (p, (pr, comp)) in self.parts.iter().zip(&self.components).enumerate() {
+            let sub: &dyn Substructure = match pr {
+                PartRecovery::Full(f) => f,
+                PartRecovery::Cb(c) => c,
+            };
+            let cx = self
+                .system
+                .recover_part(p, sub, &sysx)
+                .map_err(|x| e(x.to_string()))?;
+            let free = comp.cc.expand(&cx).map_err(|x| e(x.to_string()))?;
+            components.push(comp.dofs.expand(&free).map_err(|x| e(x.to_string()))?);
+        }
+        Ok(NodalShape { system, components })
+    }
 }
 
 impl LinearModel {
@@ -245,6 +316,8 @@ pub struct Drivetrain {
     dofs: DofMap,
     /// Shell DOFs of the components (before constraints): carrier, ring.
     pub component_dofs: Vec<(String, usize)>,
+    /// Beam elements of the shafts (system node pairs).
+    pub beams: Vec<[usize; 2]>,
 }
 
 impl std::fmt::Debug for Drivetrain {
@@ -335,6 +408,7 @@ struct Builder {
     named: Vec<NamedNode>,
     elements: Vec<Box<dyn Element>>,
     next_id: u64,
+    beams: Vec<[usize; 2]>,
 }
 
 impl Builder {
@@ -432,6 +506,7 @@ impl Builder {
                 )
                 .map_err(|e| DrivetrainError::Config(format!("{what}: {e}")))?;
                 self.elements.push(Box::new(b));
+                self.beams.push([prev, n]);
                 prev = n;
             }
         }
@@ -502,6 +577,7 @@ impl Drivetrain {
             named: Vec::new(),
             elements: Vec::new(),
             next_id: 0,
+            beams: Vec::new(),
         };
         b.name("sun", 0, true);
         for k in 0..np {
@@ -878,7 +954,72 @@ impl Drivetrain {
             components,
             dofs,
             component_dofs,
+            beams: b.beams,
         })
+    }
+
+    /// One mesh of the whole drive train for visualisation: the system
+    /// nodes (ids 1…) with the shafts as B31 lines, then the carrier and
+    /// ring shells (their nodes renumbered after the system nodes), and a
+    /// function that turns a [`NodalShape`] into node-major 6-DOF values in
+    /// that node order.
+    pub fn visual_mesh(&self) -> Mesh {
+        use fe_core::mesh::{ElementBlock, ElementType, Node, SourceLoc};
+        let mut mesh = Mesh::new();
+        for (i, x) in self.positions.iter().enumerate() {
+            mesh.nodes.push(Node {
+                id: i as u64 + 1,
+                xyz: *x,
+            });
+        }
+        let loc = || SourceLoc::default();
+        mesh.blocks.push(ElementBlock {
+            kind: ElementType::B31,
+            elset: Some("SHAFTS".into()),
+            ids: (1..=self.beams.len() as u64).collect(),
+            connectivity: self
+                .beams
+                .iter()
+                .map(|b| vec![b[0] as u64 + 1, b[1] as u64 + 1])
+                .collect(),
+            lines: self.beams.iter().map(|_| loc()).collect(),
+        });
+        let mut next_node = self.positions.len() as u64;
+        let mut next_el = self.beams.len() as u64;
+        for c in &self.components {
+            let offset = next_node;
+            let mut id_map = std::collections::HashMap::new();
+            for (k, n) in c.mesh.nodes.iter().enumerate() {
+                id_map.insert(n.id, offset + k as u64 + 1);
+                mesh.nodes.push(Node {
+                    id: offset + k as u64 + 1,
+                    xyz: n.xyz,
+                });
+            }
+            next_node += c.mesh.nodes.len() as u64;
+            for blk in &c.mesh.blocks {
+                let conn: Vec<Vec<u64>> = blk
+                    .connectivity
+                    .iter()
+                    .map(|e| {
+                        e.iter()
+                            .map(|id| id_map.get(id).copied().unwrap_or(0))
+                            .collect()
+                    })
+                    .collect();
+                let ids: Vec<u64> = (0..conn.len() as u64).map(|k| next_el + k + 1).collect();
+                next_el += conn.len() as u64;
+                mesh.blocks.push(ElementBlock {
+                    kind: blk.kind,
+                    elset: Some(c.name.to_uppercase()),
+                    ids,
+                    lines: conn.iter().map(|_| loc()).collect(),
+                    connectivity: conn,
+                });
+            }
+        }
+        mesh.rebuild_index();
+        mesh
     }
 
     /// The platform reference point in model axes: the still-water level,
@@ -1020,8 +1161,15 @@ impl Drivetrain {
             }
         }
         let mesh_alpha = self.mesh_alpha(&|g| sys.physical(g));
+        let recovery = Recovery {
+            level2: None,
+            system: sys.clone(),
+            parts: parts.iter().cloned().map(PartRecovery::Full).collect(),
+            components: self.components.clone(),
+        };
         Ok(LinearModel {
             kind: ModelKind::Full,
+            recovery,
             c_elements: nonzero(sys.c.clone()),
             k: sys.k,
             m: sys.m,
@@ -1116,8 +1264,15 @@ impl Drivetrain {
             }
         };
         let mesh_alpha = self.mesh_alpha(&|g| index.get(&g).copied());
+        let recovery = Recovery {
+            level2: Some(cb.clone()),
+            system: sys.clone(),
+            parts: cbs.iter().cloned().map(PartRecovery::Cb).collect(),
+            components: self.components.clone(),
+        };
         Ok(LinearModel {
             kind: ModelKind::Reduced,
+            recovery,
             k: cb.reduced_stiffness().clone(),
             m: cb.reduced_mass().clone(),
             c_elements,
@@ -1171,6 +1326,8 @@ fn make_component(
     }
     let coords = component_coords(&cc, &xyz, refs);
     Ok(Component {
+        mesh: model.mesh.clone(),
+        dofs: model.dofs.clone(),
         name,
         cc,
         boundary,

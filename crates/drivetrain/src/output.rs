@@ -5,7 +5,6 @@
 //! Output folders are written whole or not at all: everything goes into a
 //! temporary sibling folder that is renamed onto the target at the end
 //! ([`OutputDir`]); on an error the temporary folder is removed.
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use fe_core::signal::{ChannelSummary, Spectrum, Window, amplitude_spectrum, summarize};
@@ -136,10 +135,12 @@ fn write_text(path: &Path, s: &str) -> Res<()> {
     fe_core::output::write_atomic(path, s.as_bytes()).map_err(DrivetrainError::from)
 }
 
+/// Shortest round-trip decimal of `v` (zmij, the formatter serde_json uses:
+/// exact and several times faster than `format!`, which matters for
+/// records of tens of millions of numbers).
 fn push_num(s: &mut String, v: f64) {
-    // shortest round trip is exact; 9 significant digits are plenty for plots
-    // and spectra and three times faster to write for long records
-    let _ = write!(s, "{v:.9e}");
+    let mut b = zmij::Buffer::new();
+    s.push_str(b.format(v));
 }
 
 /// Write `timeseries.csv`, `spectra.csv`, `summary.json` and the plots of

@@ -230,8 +230,8 @@ pub struct Recovery {
 
 #[derive(Clone)]
 enum PartRecovery {
-    Full(FullPart),
-    Cb(CraigBampton),
+    Full(Box<FullPart>),
+    Cb(Box<CraigBampton>),
 }
 
 impl std::fmt::Debug for Recovery {
@@ -267,8 +267,8 @@ impl Recovery {
         let mut components = Vec::new();
         for (p, (pr, comp)) in self.parts.iter().zip(&self.components).enumerate() {
             let sub: &dyn Substructure = match pr {
-                PartRecovery::Full(f) => f,
-                PartRecovery::Cb(c) => c,
+                PartRecovery::Full(f) => f.as_ref(),
+                PartRecovery::Cb(c) => c.as_ref(),
             };
             let cx = self
                 .system
@@ -1164,7 +1164,11 @@ impl Drivetrain {
         let recovery = Recovery {
             level2: None,
             system: sys.clone(),
-            parts: parts.iter().cloned().map(PartRecovery::Full).collect(),
+            parts: parts
+                .iter()
+                .cloned()
+                .map(|p| PartRecovery::Full(Box::new(p)))
+                .collect(),
             components: self.components.clone(),
         };
         Ok(LinearModel {
@@ -1267,7 +1271,11 @@ impl Drivetrain {
         let recovery = Recovery {
             level2: Some(cb.clone()),
             system: sys.clone(),
-            parts: cbs.iter().cloned().map(PartRecovery::Cb).collect(),
+            parts: cbs
+                .iter()
+                .cloned()
+                .map(|c| PartRecovery::Cb(Box::new(c)))
+                .collect(),
             components: self.components.clone(),
         };
         Ok(LinearModel {

@@ -674,7 +674,7 @@ fn simulate_cmd(
         bar.set_position((f * 1000.0) as u64)
     })?;
     bar.finish_and_clear();
-    let sums = drivetrain::output::summaries(&r, o.skip_s)?;
+    let (sums, spectra) = drivetrain::output::summaries(&r, o.skip_s)?;
     let mut channels = serde_json::Map::new();
     for c in &sums {
         channels.insert(c.name.clone(), serde_json::to_value(&c.summary)?);
@@ -696,7 +696,7 @@ fn simulate_cmd(
         "channels": channels,
     });
     if let Some(d) = dir {
-        drivetrain::output::write_run(&d, &r, o.skip_s, &summary)?;
+        drivetrain::output::write_run(&d, &r, &spectra, &summary)?;
         let p = d.finish()?;
         if !json && !quiet {
             eprintln!("wrote {}", p.display());

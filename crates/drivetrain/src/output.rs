@@ -7,7 +7,7 @@
 //! ([`OutputDir`]); on an error the temporary folder is removed.
 use std::path::{Path, PathBuf};
 
-use fe_core::signal::{ChannelSummary, Spectrum, Window, amplitude_spectrum, summarize};
+use fe_core::signal::{ChannelSummary, Spectrum, Window, amplitude_spectrum, largest_lines};
 use serde::Serialize;
 
 use crate::error::DrivetrainError;
@@ -30,18 +30,60 @@ pub struct Channel {
     pub summary: ChannelSummary,
 }
 
-/// Summaries of every channel of a run, skipping `skip_s` seconds.
-pub fn summaries(r: &SimResult, skip_s: f64) -> Res<Vec<Channel>> {
-    r.names
-        .iter()
-        .zip(&r.channels)
-        .map(|(name, x)| {
-            let summary = summarize(x, r.dt_out, skip_s, LINES_PER_CHANNEL, LINE_SEPARATION_HZ)
-                .map_err(|e| DrivetrainError::Model(format!("channel {name}: {e}")))?;
-            Ok(Channel {
-                name: name.clone(),
-                summary,
-            })
+/// Summaries of every channel of a run, skipping `skip_s` seconds, and the
+/// Hann spectrum of each channel (mean removed) they were taken from: one
+/// FFT per channel (the lines are those of [`fe_core::signal::summarize`]).
+pub fn summaries(r: &SimResult, skip_s: f64) -> Res<(Vec<Channel>, Vec<Spectrum>)> {
+    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let mut out = Vec::with_capacity(r.names.len());
+    let mut spectra = Vec::with_capacity(r.names.len());
+    for (name, x) in r.names.iter().zip(&r.channels) {
+        let y = x.get(k0..).unwrap_or(&[]);
+        if y.len() < 4 {
+            return Err(DrivetrainError::Model(format!(
+                "channel {name}: fewer than 4 samples after the {skip_s} s transient"
+            )));
+        }
+        let sp = channel_spectrum(r, name, skip_s)?;
+        let n = y.len() as f64;
+        let mean = y.iter().sum::<f64>() / n;
+        let (min, max) = y
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let rms = (y.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt();
+        let summary = ChannelSummary {
+            mean,
+            amplitude: 0.5 * (max - min),
+            rms,
+            min,
+            max,
+            skipped_s: k0 as f64 * r.dt_out,
+            samples: y.len(),
+            lines: largest_lines(&sp, LINES_PER_CHANNEL, LINE_SEPARATION_HZ),
+        };
+        out.push(Channel {
+            name: name.clone(),
+            summary,
+        });
+        spectra.push(sp);
+    }
+    Ok((out, spectra))
+}
+
+/// At most `n` points of `pts`, keeping the largest |y| of each bucket
+/// (spectral lines stay visible in plots of long records).
+pub fn decimate_peaks(pts: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    if pts.len() <= n || n == 0 {
+        return pts.to_vec();
+    }
+    let b = pts.len().div_ceil(n);
+    pts.chunks(b)
+        .filter_map(|c| {
+            c.iter()
+                .copied()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         })
         .collect()
 }
@@ -135,64 +177,101 @@ fn write_text(path: &Path, s: &str) -> Res<()> {
     fe_core::output::write_atomic(path, s.as_bytes()).map_err(DrivetrainError::from)
 }
 
-/// Shortest round-trip decimal of `v` (zmij, the formatter serde_json uses:
-/// exact and several times faster than `format!`, which matters for
-/// records of tens of millions of numbers).
-fn push_num(s: &mut String, v: f64) {
-    let mut b = zmij::Buffer::new();
-    s.push_str(b.format(v));
+/// A buffered CSV writer. Numbers in shortest round-trip form by zmij (the
+/// formatter serde_json uses: exact and several times faster than
+/// `format!`, which matters for records of tens of millions of numbers).
+struct Csv {
+    path: PathBuf,
+    file: std::fs::File,
+    buf: String,
+    fmt: zmij::Buffer,
+}
+
+impl Csv {
+    fn create(path: &Path) -> Res<Self> {
+        let file = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
+        Ok(Csv {
+            path: path.to_path_buf(),
+            file,
+            buf: String::with_capacity(1 << 21),
+            fmt: zmij::Buffer::new(),
+        })
+    }
+    fn text(&mut self, s: &str) {
+        self.buf.push_str(s);
+    }
+    fn num(&mut self, v: f64) {
+        self.buf.push_str(self.fmt.format(v));
+    }
+    fn flush_if_full(&mut self) -> Res<()> {
+        if self.buf.len() >= 1 << 20 {
+            use std::io::Write;
+            self.file
+                .write_all(self.buf.as_bytes())
+                .map_err(|e| io_err(&self.path, e))?;
+            self.buf.clear();
+        }
+        Ok(())
+    }
+    fn finish(mut self) -> Res<()> {
+        use std::io::Write;
+        self.file
+            .write_all(self.buf.as_bytes())
+            .map_err(|e| io_err(&self.path, e))?;
+        Ok(())
+    }
 }
 
 /// Write `timeseries.csv`, `spectra.csv`, `summary.json` and the plots of
 /// gear 4 θz (`gear4_theta_z.{png,svg}`, `gear4_theta_z_spectrum.{png,svg}`)
-/// into `dir`. `summary` is the JSON object to store.
+/// into `dir`. `spectra` are the channels' spectra from [`summaries`],
+/// `summary` is the JSON object to store.
 pub fn write_run(
     dir: &OutputDir,
     r: &SimResult,
-    skip_s: f64,
+    spectra: &[Spectrum],
     summary: &serde_json::Value,
 ) -> Res<()> {
-    // time series
-    let mut s = String::with_capacity(r.times.len() * (r.names.len() + 1) * 17);
-    s.push_str("time_s");
+    // time series and spectra: streamed into the temporary folder (the
+    // folder's rename makes the result appear at once; no per-file fsync)
+    let path = dir.file("timeseries.csv");
+    let mut w = Csv::create(&path)?;
+    w.text("time_s");
     for n in &r.names {
-        s.push(',');
-        s.push_str(n);
+        w.text(",");
+        w.text(n);
     }
-    s.push('\n');
+    w.text("\n");
     for (k, t) in r.times.iter().enumerate() {
-        push_num(&mut s, *t);
+        w.num(*t);
         for c in &r.channels {
-            s.push(',');
-            push_num(&mut s, c[k]);
+            w.text(",");
+            w.num(c[k]);
         }
-        s.push('\n');
+        w.text("\n");
+        w.flush_if_full()?;
     }
-    write_text(&dir.file("timeseries.csv"), &s)?;
-    // spectra
-    let spectra: Vec<Spectrum> = r
-        .names
-        .iter()
-        .map(|n| channel_spectrum(r, n, skip_s))
-        .collect::<Res<_>>()?;
-    let mut s = String::new();
-    s.push_str("frequency_hz");
+    w.finish()?;
+    let path = dir.file("spectra.csv");
+    let mut w = Csv::create(&path)?;
+    w.text("frequency_hz");
     for n in &r.names {
-        s.push(',');
-        s.push_str(n);
+        w.text(",");
+        w.text(n);
     }
-    s.push('\n');
+    w.text("\n");
     if let Some(first) = spectra.first() {
         for (k, f) in first.frequencies_hz.iter().enumerate() {
-            push_num(&mut s, *f);
-            for sp in &spectra {
-                s.push(',');
-                push_num(&mut s, sp.amplitudes[k]);
+            w.num(*f);
+            for sp in spectra {
+                w.text(",");
+                w.num(sp.amplitudes.get(k).copied().unwrap_or(f64::NAN));
             }
-            s.push('\n');
+            w.text("\n");
+            w.flush_if_full()?;
         }
     }
-    write_text(&dir.file("spectra.csv"), &s)?;
+    w.finish()?;
     // plots of gear 4 θz
     if let (Some(x), Some(i)) = (
         r.channel("gear4.theta_z"),
@@ -216,6 +295,7 @@ pub fn write_run(
             .filter(|(f, _)| **f <= fmax)
             .map(|(f, a)| (*f, *a))
             .collect();
+        let spts = decimate_peaks(&spts, 4000);
         for ext in ["png", "svg"] {
             fe_core::plot::LinePlot::new(
                 "Gear 4 torsional vibration",

@@ -168,6 +168,19 @@ pub fn sweep(
     let sdir = dir.join("speeds");
     std::fs::create_dir_all(&sdir)
         .map_err(|e| DrivetrainError::Config(format!("{}: {e}", sdir.display())))?;
+    // temporary files left by an interrupted run
+    if let Ok(rd) = std::fs::read_dir(&sdir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            let stale = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(".tmp-"));
+            if stale {
+                let _ = std::fs::remove_file(&p);
+            }
+        }
+    }
     let owned: Vec<f64> = speeds
         .iter()
         .enumerate()
@@ -226,6 +239,14 @@ pub fn sweep(
     })
 }
 
+/// Whether `p` names a finished speed result (`rpm_<rpm>.json`; the
+/// temporary files of an interrupted atomic write are not).
+fn is_speed_file(p: &Path) -> bool {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with("rpm_") && n.ends_with(".json"))
+}
+
 fn read_speed(p: &Path) -> Option<SpeedResult> {
     let text = std::fs::read_to_string(p).ok()?;
     serde_json::from_str(&text).ok()
@@ -242,7 +263,7 @@ pub fn collect(dirs: &[PathBuf]) -> Res<Vec<SpeedResult>> {
         })?;
         for e in rd.flatten() {
             let p = e.path();
-            if p.extension().and_then(|x| x.to_str()) != Some("json") {
+            if !is_speed_file(&p) {
                 continue;
             }
             let r = read_speed(&p).ok_or_else(|| {

@@ -120,7 +120,7 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     o2.skip_s = inp.full_skip_s;
     let amp = |m: &crate::model::LinearModel| -> Result<f64, String> {
         let r = simulate(&dt, m, &o2, &mut |_| {}).map_err(e)?;
-        let s = crate::output::summaries(&r, o2.skip_s).map_err(e)?;
+        let (s, _) = crate::output::summaries(&r, o2.skip_s).map_err(e)?;
         s.iter()
             .find(|c| c.name == "gear4.theta_z")
             .map(|c| c.summary.amplitude)

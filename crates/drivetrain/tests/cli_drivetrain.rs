@@ -240,6 +240,10 @@ fn speed_files(dir: &Path) -> Vec<(String, String)> {
     let mut v: Vec<(String, String)> = std::fs::read_dir(dir.join("speeds"))
         .map(|rd| {
             rd.filter_map(|e| e.ok())
+                .filter(|e| {
+                    let n = e.file_name().to_string_lossy().into_owned();
+                    n.starts_with("rpm_") && n.ends_with(".json")
+                })
                 .map(|e| {
                     (
                         e.file_name().to_string_lossy().into_owned(),

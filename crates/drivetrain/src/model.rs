@@ -1079,20 +1079,8 @@ impl Drivetrain {
                 x[1] - reference[1],
                 x[2] - reference[2],
             ];
-            if d < 3 {
-                r[d][i] = 1.0;
-                for m in 0..3 {
-                    let mut e = [0.0; 3];
-                    e[m] = 1.0;
-                    let c = [
-                        e[1] * rho[2] - e[2] * rho[1],
-                        e[2] * rho[0] - e[0] * rho[2],
-                        e[0] * rho[1] - e[1] * rho[0],
-                    ];
-                    r[3 + m][i] = c[d];
-                }
-            } else {
-                r[d][i] = 1.0;
+            for (j, c) in platform::rigid_influence_row(rho, d).iter().enumerate() {
+                r[j][i] = *c;
             }
         };
         for (node, x) in self.positions.iter().enumerate() {

@@ -486,17 +486,11 @@ pub fn run_source(
                 .state(*t)
                 .map_err(|e| DrivetrainError::Model(format!("platform: {e}")))?
                 .displacement;
-            let rigid = if d < 3 {
-                let th = [g[3], g[4], g[5]];
-                let c = [
-                    th[1] * rho[2] - th[2] * rho[1],
-                    th[2] * rho[0] - th[0] * rho[2],
-                    th[0] * rho[1] - th[1] * rho[0],
-                ];
-                g[d] + c[d]
-            } else {
-                g[d]
-            };
+            let rigid: f64 = platform::rigid_influence_row(rho, d)
+                .iter()
+                .zip(&g)
+                .map(|(a, b)| a * b)
+                .sum();
             let v = r.channels[ci][k] + rigid;
             lo = lo.min(v);
             hi = hi.max(v);

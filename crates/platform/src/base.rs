@@ -76,6 +76,32 @@ pub struct BaseExcitation {
 /// Columns of a dense n × k matrix, one vector per column.
 type Columns = Vec<Vec<f64>>;
 
+/// The row of the rigid-body influence matrix `R` for DOF `dof` (0–5, node
+/// order `ux uy uz θx θy θz`) of a node at `rho` (m) from the platform
+/// reference point: the coefficients of `g = [d; ϑ]` in that DOF's rigid
+/// motion, translation `d + ϑ × ρ` and rotation `ϑ` (small angles,
+/// physics.md §4.2). A `dof` above 5 gives zeros.
+pub fn rigid_influence_row(rho: [f64; 3], dof: usize) -> [f64; 6] {
+    let mut row = [0.0; 6];
+    match dof {
+        0..=2 => {
+            row[dof] = 1.0;
+            // (e_m × ρ)_dof for m = x, y, z
+            let cross = [
+                [0.0, -rho[2], rho[1]],
+                [rho[2], 0.0, -rho[0]],
+                [-rho[1], rho[0], 0.0],
+            ];
+            for m in 0..3 {
+                row[3 + m] = cross[m][dof];
+            }
+        }
+        3..=5 => row[dof] = 1.0,
+        _ => {}
+    }
+    row
+}
+
 /// Rigid-body influence vectors `r_j` (6) and the centripetal basis `v_ij` (9)
 /// of the free DOFs.
 fn influence_vectors(
@@ -108,18 +134,9 @@ fn influence_vectors(
         ];
         for i in 0..3 {
             if let Some(f) = map.free(k, tr[i]) {
-                // translation of the reference point
-                r[i][f] = 1.0;
-                // rotation m: (e_m × ρ)_i
-                for m in 0..3 {
-                    let mut e = [0.0; 3];
-                    e[m] = 1.0;
-                    let c = [
-                        e[1] * rho[2] - e[2] * rho[1],
-                        e[2] * rho[0] - e[0] * rho[2],
-                        e[0] * rho[1] - e[1] * rho[0],
-                    ];
-                    r[3 + m][f] = c[i];
+                // translation of the reference point and (e_m × ρ)_i per rotation m
+                for (j, c) in rigid_influence_row(rho, i).iter().enumerate() {
+                    r[j][f] = *c;
                 }
                 for j in 0..3 {
                     v[3 * i + j][f] = rho[j];
@@ -510,5 +527,32 @@ mod tests {
             BaseExcitation::from_mass_influence(vec![vec![0.0; 3]; 5], PlatformMotion::none())
                 .is_err()
         );
+    }
+}
+
+#[cfg(test)]
+mod rigid_row_tests {
+    use super::rigid_influence_row;
+
+    #[test]
+    fn rows_give_translation_plus_rotation_cross_position() {
+        let rho = [0.3, -80.0, 2.5];
+        let g = [0.01, -0.02, 0.03, 0.001, -0.002, 0.0005];
+        let th = [g[3], g[4], g[5]];
+        let cross = [
+            th[1] * rho[2] - th[2] * rho[1],
+            th[2] * rho[0] - th[0] * rho[2],
+            th[0] * rho[1] - th[1] * rho[0],
+        ];
+        for d in 0..6 {
+            let v: f64 = rigid_influence_row(rho, d)
+                .iter()
+                .zip(&g)
+                .map(|(a, b)| a * b)
+                .sum();
+            let want = if d < 3 { g[d] + cross[d] } else { g[d] };
+            assert!((v - want).abs() < 1e-15, "dof {d}: {v} vs {want}");
+        }
+        assert_eq!(rigid_influence_row(rho, 6), [0.0; 6]);
     }
 }

@@ -58,7 +58,7 @@ pub mod relative_wind;
 pub mod spline;
 pub mod validation;
 
-pub use base::{BaseExcitation, Gravity};
+pub use base::{BaseExcitation, Gravity, rigid_influence_row};
 pub use error::{PlatformError, Result};
 pub use motion::{Harmonic, MotionSeries, MotionState, PlatformDof, PlatformMotion};
 pub use openfast::{ChannelSeries, OpenFastOutput};

@@ -999,42 +999,9 @@ fn excitations_cmd(
     });
     if let Some(d) = dir {
         for (r, run) in &results {
-            let sub = r.source.clone();
-            let x = run.channel("gear4.theta_z").unwrap_or(&[]);
-            let step = (x.len() / 4000).max(1);
-            let pts: Vec<(f64, f64)> = run
-                .times
-                .iter()
-                .zip(x)
-                .step_by(step)
-                .map(|(t, v)| (*t, *v))
-                .collect();
             let sp = drivetrain::output::channel_spectrum(run, "gear4.theta_z", o.skip_s)?;
-            let spts: Vec<(f64, f64)> = sp
-                .frequencies_hz
-                .iter()
-                .zip(&sp.amplitudes)
-                .skip(1)
-                .filter(|(f, _)| **f <= 20.0)
-                .map(|(f, a)| (*f, *a))
-                .collect();
-            for ext in ["png", "svg"] {
-                fe_core::plot::LinePlot::new(
-                    &format!("Gear 4 θz under {sub}"),
-                    "time (s)",
-                    "gear 4 θz (rad)",
-                )
-                .series(&sub, pts.clone())
-                .write(&d.file(&format!("{sub}_gear4_theta_z.{ext}")))?;
-                fe_core::plot::LinePlot::new(
-                    &format!("Gear 4 θz spectrum under {sub}"),
-                    "frequency (Hz)",
-                    "amplitude (rad)",
-                )
-                .series(&sub, spts.clone())
-                .log_y(true)
-                .write(&d.file(&format!("{sub}_gear4_theta_z_spectrum.{ext}")))?;
-            }
+            let label = format!(" under {}", r.source);
+            drivetrain::output::plot_gear4(&d, &format!("{}_", r.source), &label, run, &sp, 20.0)?;
         }
         fe_core::output::write_atomic(
             &d.file("excitations.json"),

@@ -222,6 +222,50 @@ impl Csv {
     }
 }
 
+/// Plots of gear 4 θz against time and of its spectrum up to `fmax_hz`
+/// (PNG and SVG, `<prefix>gear4_theta_z[_spectrum].{png,svg}`), both
+/// decimated to 4,000 points keeping the peaks; `label` (e.g. ` under ts`)
+/// goes into the titles.
+pub fn plot_gear4(
+    dir: &OutputDir,
+    prefix: &str,
+    label: &str,
+    r: &SimResult,
+    sp: &Spectrum,
+    fmax_hz: f64,
+) -> Res<()> {
+    let x = r.channel("gear4.theta_z").unwrap_or(&[]);
+    let all: Vec<(f64, f64)> = r.times.iter().zip(x).map(|(t, v)| (*t, *v)).collect();
+    let pts = decimate_peaks(&all, 4000);
+    let spts: Vec<(f64, f64)> = sp
+        .frequencies_hz
+        .iter()
+        .zip(&sp.amplitudes)
+        .skip(1)
+        .filter(|(f, _)| **f <= fmax_hz)
+        .map(|(f, a)| (*f, *a))
+        .collect();
+    let spts = decimate_peaks(&spts, 4000);
+    for ext in ["png", "svg"] {
+        fe_core::plot::LinePlot::new(
+            &format!("Gear 4 torsional vibration{label}"),
+            "time (s)",
+            "gear 4 θz (rad)",
+        )
+        .series("gear4.theta_z", pts.clone())
+        .write(&dir.file(&format!("{prefix}gear4_theta_z.{ext}")))?;
+        fe_core::plot::LinePlot::new(
+            &format!("Gear 4 θz amplitude spectrum{label}"),
+            "frequency (Hz)",
+            "amplitude (rad)",
+        )
+        .series("gear4.theta_z", spts.clone())
+        .log_y(true)
+        .write(&dir.file(&format!("{prefix}gear4_theta_z_spectrum.{ext}")))?;
+    }
+    Ok(())
+}
+
 /// Write `timeseries.csv`, `spectra.csv`, `summary.json` and the plots of
 /// gear 4 θz (`gear4_theta_z.{png,svg}`, `gear4_theta_z_spectrum.{png,svg}`)
 /// into `dir`. `spectra` are the channels' spectra from [`summaries`],
@@ -273,46 +317,8 @@ pub fn write_run(
     }
     w.finish()?;
     // plots of gear 4 θz
-    if let (Some(x), Some(i)) = (
-        r.channel("gear4.theta_z"),
-        r.names.iter().position(|n| n == "gear4.theta_z"),
-    ) {
-        let step = (x.len() / 4000).max(1);
-        let pts: Vec<(f64, f64)> = r
-            .times
-            .iter()
-            .zip(x)
-            .step_by(step)
-            .map(|(t, v)| (*t, *v))
-            .collect();
-        let sp = &spectra[i];
-        let fmax = 1000.0;
-        let spts: Vec<(f64, f64)> = sp
-            .frequencies_hz
-            .iter()
-            .zip(&sp.amplitudes)
-            .skip(1)
-            .filter(|(f, _)| **f <= fmax)
-            .map(|(f, a)| (*f, *a))
-            .collect();
-        let spts = decimate_peaks(&spts, 4000);
-        for ext in ["png", "svg"] {
-            fe_core::plot::LinePlot::new(
-                "Gear 4 torsional vibration",
-                "time (s)",
-                "gear 4 θz (rad)",
-            )
-            .series("gear4.theta_z", pts.clone())
-            .write(&dir.file(&format!("gear4_theta_z.{ext}")))?;
-            fe_core::plot::LinePlot::new(
-                "Gear 4 θz amplitude spectrum",
-                "frequency (Hz)",
-                "amplitude (rad)",
-            )
-            .series("gear4.theta_z", spts.clone())
-            .log_y(true)
-            .write(&dir.file(&format!("gear4_theta_z_spectrum.{ext}")))?;
-        }
+    if let Some(i) = r.names.iter().position(|n| n == "gear4.theta_z") {
+        plot_gear4(dir, "", "", r, &spectra[i], 1000.0)?;
     }
     let text =
         serde_json::to_string_pretty(summary).map_err(|e| DrivetrainError::Model(e.to_string()))?;

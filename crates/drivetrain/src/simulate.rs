@@ -348,6 +348,9 @@ pub fn simulate(
         })
         .collect();
     let motion = platform_motion(c, &o.excitation);
+    // no wind-dependent source: the torque is the mean torque at every step
+    let e = &o.excitation;
+    let constant_torque = !(e.wt || e.ws || e.ts || e.pitch || e.surge);
     // speeds and mesh data
     let speeds = dt
         .gearbox
@@ -462,11 +465,7 @@ pub fn simulate(
                 .collect();
             let load = make_load(
                 torque,
-                !(o.excitation.wt
-                    || o.excitation.ws
-                    || o.excitation.ts
-                    || o.excitation.pitch
-                    || o.excitation.surge),
+                constant_torque,
                 &motion,
                 b_rot.clone(),
                 mr_q,
@@ -528,11 +527,7 @@ pub fn simulate(
             b_rot[rotor] = 1.0;
             let load = make_load(
                 torque,
-                !(o.excitation.wt
-                    || o.excitation.ws
-                    || o.excitation.ts
-                    || o.excitation.pitch
-                    || o.excitation.surge),
+                constant_torque,
                 &motion,
                 b_rot.clone(),
                 mr.clone(),

@@ -453,10 +453,6 @@ fn write_modes_vtk(
     Ok(())
 }
 
-fn kind_name(k: ModelKind) -> &'static str {
-    k.name()
-}
-
 fn modal_cmd(
     config: Option<PathBuf>,
     model: ModelArg,
@@ -497,7 +493,7 @@ fn modal_cmd(
                     v,
                 ));
             }
-            fe_io::write_vtu(&mesh, &fields, d.file(&format!("{}.vtu", kind_name(*k))))?;
+            fe_io::write_vtu(&mesh, &fields, d.file(&format!("{}.vtu", k.name())))?;
         }
         results.push((lm.build_seconds, a));
     }
@@ -515,7 +511,7 @@ fn modal_cmd(
     if json {
         let first = &results[0].1;
         let mut out = serde_json::json!({
-            "model": kind_name(first.kind),
+            "model": first.kind.name(),
             "dofs": first.dofs,
             "frequencies_hz": first.frequencies_hz,
         });
@@ -531,7 +527,7 @@ fn modal_cmd(
     for (build, a) in &results {
         println!(
             "{} model: {} coordinates (built in {build:.2} s, eigen solve {:.2} s)",
-            kind_name(a.kind),
+            a.kind.name(),
             a.dofs,
             a.seconds
         );
@@ -663,11 +659,7 @@ fn simulate_cmd(
             indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% eta {eta}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
-        b.set_message(format!(
-            "simulating {} s ({})",
-            o.duration_s,
-            kind_name(kind)
-        ));
+        b.set_message(format!("simulating {} s ({})", o.duration_s, kind.name()));
         b
     };
     let r = drivetrain::simulate::simulate(&dt, &model, o, &mut |f| {
@@ -680,7 +672,7 @@ fn simulate_cmd(
         channels.insert(c.name.clone(), serde_json::to_value(&c.summary)?);
     }
     let summary = serde_json::json!({
-        "model": kind_name(kind),
+        "model": kind.name(),
         "dofs": r.dofs,
         "excitation": o.excitation.label(),
         "rpm": o.rpm,
@@ -707,7 +699,7 @@ fn simulate_cmd(
     } else {
         println!(
             "{} model, {} coordinates, {} steps of {} s in {:.2} s ({:.1}x real time); excitation {}",
-            kind_name(kind),
+            kind.name(),
             r.dofs,
             r.steps,
             o.dt_s,
@@ -797,11 +789,7 @@ fn sweep_cmd(
     let dtm = Drivetrain::build(&cfg)?;
     let speeds = range.speeds();
     // check every speed before building the reduced model
-    for &r in &speeds {
-        let mut oo = o.clone();
-        oo.rpm = r;
-        oo.validate(&dtm)?;
-    }
+    drivetrain::studies::check_speeds(&dtm, &o, &speeds)?;
     let model = dtm.model(ModelKind::Reduced)?;
     let bar = if quiet {
         indicatif::ProgressBar::hidden()

@@ -314,8 +314,6 @@ pub struct Drivetrain {
     elements: Vec<Box<dyn Element>>,
     components: Vec<Component>,
     dofs: DofMap,
-    /// Shell DOFs of the components (before constraints): carrier, ring.
-    pub component_dofs: Vec<(String, usize)>,
     /// Beam elements of the shafts (system node pairs).
     pub beams: Vec<[usize; 2]>,
 }
@@ -325,7 +323,7 @@ impl std::fmt::Debug for Drivetrain {
         f.debug_struct("Drivetrain")
             .field("nodes", &self.positions.len())
             .field("elements", &self.elements.len())
-            .field("components", &self.component_dofs)
+            .field("components", &self.component_dofs())
             .finish()
     }
 }
@@ -752,7 +750,6 @@ impl Drivetrain {
             (None, None) => return Err(DrivetrainError::Config("[carrier]: no geometry".into())),
         };
         let mut components = Vec::new();
-        let mut component_dofs = Vec::new();
         {
             let what = "carrier";
             let bore_a_set = set_nodes(&carrier_mesh, "BORE_A", what)?;
@@ -883,9 +880,6 @@ impl Drivetrain {
             }
             components.push(make_component(what, mesh, &mpcs, &refs, &sys, &fixed)?);
         }
-        for comp in &components {
-            component_dofs.push((comp.name.to_string(), comp.cc.n()));
-        }
         // bearings to ground
         for (i, bc) in c.bearings.iter().enumerate() {
             let n = bearing_node[i];
@@ -953,7 +947,6 @@ impl Drivetrain {
             elements: b.elements,
             components,
             dofs,
-            component_dofs,
             beams: b.beams,
         })
     }
@@ -1020,6 +1013,14 @@ impl Drivetrain {
         }
         mesh.rebuild_index();
         mesh
+    }
+
+    /// Coordinates of each component after its constraints: carrier, ring.
+    pub fn component_dofs(&self) -> Vec<(String, usize)> {
+        self.components
+            .iter()
+            .map(|c| (c.name.to_string(), c.cc.n()))
+            .collect()
     }
 
     /// The platform reference point in model axes: the still-water level,

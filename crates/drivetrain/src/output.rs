@@ -34,7 +34,7 @@ pub struct Channel {
 /// Hann spectrum of each channel (mean removed) they were taken from: one
 /// FFT per channel (the lines are those of [`fe_core::signal::summarize`]).
 pub fn summaries(r: &SimResult, skip_s: f64) -> Res<(Vec<Channel>, Vec<Spectrum>)> {
-    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let k0 = r.first_after(skip_s);
     let mut out = Vec::with_capacity(r.names.len());
     let mut spectra = Vec::with_capacity(r.names.len());
     for (name, x) in r.names.iter().zip(&r.channels) {
@@ -93,7 +93,7 @@ pub fn channel_spectrum(r: &SimResult, name: &str, skip_s: f64) -> Res<Spectrum>
     let x = r
         .channel(name)
         .ok_or_else(|| DrivetrainError::Model(format!("no channel {name}")))?;
-    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let k0 = r.first_after(skip_s);
     let y = x.get(k0..).unwrap_or(&[]);
     amplitude_spectrum(y, r.dt_out, Window::Hann, true)
         .map_err(|e| DrivetrainError::Model(format!("spectrum of {name}: {e}")))

@@ -234,6 +234,12 @@ pub struct SimResult {
 }
 
 impl SimResult {
+    /// Index of the first output sample at or after `skip_s` (s), the end of
+    /// the skipped start-up transient (1e-9 tolerance for grid times).
+    pub fn first_after(&self, skip_s: f64) -> usize {
+        ((skip_s / self.dt_out) - 1e-9).ceil().max(0.0) as usize
+    }
+
     /// The samples of a channel by name.
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
         self.names
@@ -362,14 +368,20 @@ pub fn simulate(
     let w3 = 2.0 * std::f64::consts::PI * speeds.shaft_speeds[0];
     let mean_k: Vec<f64> = dt.mesh_info.iter().map(|m| m.mean_k).collect();
     let err_cell: Arc<Mutex<Option<String>>> = Arc::new(Mutex::new(None));
-    let make_stiffness = |tvms: bool| -> TimeFn {
-        let mut meshes = dt.meshes.clone();
-        let mk = mean_k.clone();
+    let mesh_k = || MeshKCache {
+        t: f64::NAN,
+        meshes: dt.meshes.clone(),
+        mean: mean_k.clone(),
+        tvms: o.excitation.tvms,
+        omega: [wc, ws, w3],
+    };
+    // the low-rank terms carry k_m(t) − k̄_m (zero without TVMS)
+    let make_stiffness = || -> TimeFn {
+        let mut cache = mesh_k();
         Box::new(move |t, k: &mut [f64]| {
-            if tvms {
-                meshes.set_positions(wc * t, ws * t, 0.0, w3 * t);
-                for (i, e) in meshes.elements.iter().enumerate() {
-                    k[i] = e.current_k() - mk[i];
+            if cache.tvms {
+                for (i, ki) in k.iter_mut().enumerate() {
+                    *ki = cache.k(t, i) - cache.mean[i];
                 }
             }
         })
@@ -412,14 +424,13 @@ pub fn simulate(
     let mut warnings = Vec::new();
     let t_start = std::time::Instant::now();
     // the system in integrator coordinates
-    let (mut system, mut u0, out_rows): (
+    let (mut system, u0, out_rows): (
         Box<dyn fe_core::SecondOrderSystem>,
         Vec<f64>,
         Vec<Vec<(usize, f64)>>,
     ) = match model.kind {
         ModelKind::Reduced if model.c_elements.is_none() => {
-            let m = Mat::from_fn(n, n, |i, j| 0.0 * (i + j) as f64);
-            let (md, kd) = (dense(&model.m, n, m.clone()), dense(&model.k, n, m));
+            let (md, kd) = (dense(&model.m), dense(&model.k));
             let modes = newmark::dense_modes(&md, &kd, None)
                 .map_err(|e| DrivetrainError::Model(format!("modal form: {e}")))?;
             let phi = &modes.phi;
@@ -471,7 +482,7 @@ pub fn simulate(
                 mr_q,
                 err_cell.clone(),
             )?;
-            let sys = LowRankSystem::new(base, terms, make_stiffness(o.excitation.tvms), load)
+            let sys = LowRankSystem::new(base, terms, make_stiffness(), load)
                 .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
             let q0: Vec<f64> = (0..r)
                 .map(|j| {
@@ -533,7 +544,7 @@ pub fn simulate(
                 mr.clone(),
                 err_cell.clone(),
             )?;
-            let sys = LowRankSystem::new(base, terms, make_stiffness(o.excitation.tvms), load)
+            let sys = LowRankSystem::new(base, terms, make_stiffness(), load)
                 .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
             let f0: Vec<f64> = b_rot.iter().map(|b| b * t0).collect();
             let u0 = fe_core::linalg::static_solve(&model.k, &f0)?;
@@ -541,31 +552,11 @@ pub fn simulate(
             (Box::new(sys), u0, rows)
         }
     };
-    let _ = &mut u0;
     let nx = system.n();
     let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration)
         .map_err(|e| DrivetrainError::Model(format!("integrator: {e}")))?;
-    // channels evaluated from the state
-    let mesh_k = {
-        let meshes = dt.meshes.clone();
-        let mk = mean_k.clone();
-        let tvms = o.excitation.tvms;
-        move |t: f64, m: usize, cache: &mut PaperMeshesCache| -> f64 {
-            if !tvms {
-                return mk[m];
-            }
-            if cache.t != t {
-                cache.meshes.set_positions(wc * t, ws * t, 0.0, w3 * t);
-                cache.t = t;
-            }
-            let _ = &meshes;
-            cache.meshes.elements[m].current_k()
-        }
-    };
-    let mut cache = PaperMeshesCache {
-        t: f64::NAN,
-        meshes: dt.meshes.clone(),
-    };
+    // mesh stiffness at output times (channels evaluated from the state)
+    let mut cache = mesh_k();
     let mut channels: Vec<Vec<f64>> =
         vec![Vec::with_capacity(steps / o.output_every + 1); outs.len()];
     let mut times = Vec::with_capacity(steps / o.output_every + 1);
@@ -582,7 +573,7 @@ pub fn simulate(
                       x: &[f64],
                       channels: &mut Vec<Vec<f64>>,
                       times: &mut Vec<f64>,
-                      cache: &mut PaperMeshesCache| {
+                      cache: &mut MeshKCache| {
         times.push(t);
         if dense_rows {
             let xr = faer::MatRef::from_column_major_slice(x, nx, 1);
@@ -603,7 +594,7 @@ pub fn simulate(
         for (ci, out) in outs.iter().enumerate() {
             let mut y = ybuf[ci];
             if let Some(m) = out.mesh {
-                y *= mesh_k(t, m, cache);
+                y *= cache.k(t, m);
             }
             channels[ci].push(y);
         }
@@ -668,19 +659,36 @@ pub fn simulate(
     })
 }
 
-struct PaperMeshesCache {
+/// Mesh stiffness `k_m(t)` for the force channels, positions set once per
+/// output time.
+struct MeshKCache {
     t: f64,
     meshes: gear_mesh::paper::PaperMeshes,
+    mean: Vec<f64>,
+    tvms: bool,
+    /// Carrier, sun and gear-3 angular speeds (rad/s).
+    omega: [f64; 3],
 }
 
-fn dense(a: &CscMatrix, n: usize, mut m: Mat<f64>) -> Mat<f64> {
-    let _ = n;
-    for j in 0..a.ncols() {
-        for p in a.col_ptr()[j]..a.col_ptr()[j + 1] {
-            m[(a.row_idx()[p], j)] = a.values()[p];
+impl MeshKCache {
+    fn k(&mut self, t: f64, m: usize) -> f64 {
+        if !self.tvms {
+            return self.mean[m];
         }
+        if self.t != t {
+            let [wc, ws, w3] = self.omega;
+            self.meshes.set_positions(wc * t, ws * t, 0.0, w3 * t);
+            self.t = t;
+        }
+        self.meshes.elements[m].current_k()
     }
-    m
+}
+
+/// A sparse matrix as a dense faer matrix.
+fn dense(a: &CscMatrix) -> Mat<f64> {
+    let d = a.to_dense();
+    let n = a.nrows();
+    Mat::from_fn(n, a.ncols(), |i, j| d[i + j * n])
 }
 
 fn add_sparse(a: &CscMatrix, b: &CscMatrix) -> Res<CscMatrix> {

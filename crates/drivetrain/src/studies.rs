@@ -109,7 +109,7 @@ pub fn speed_file(rpm: f64) -> String {
 
 /// Amplitudes and means of a run after `skip_s`.
 fn amplitudes(r: &SimResult, skip_s: f64) -> Res<(BTreeMap<String, f64>, BTreeMap<String, f64>)> {
-    let k0 = ((skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let k0 = r.first_after(skip_s);
     let mut a = BTreeMap::new();
     let mut m = BTreeMap::new();
     for (name, x) in r.names.iter().zip(&r.channels) {
@@ -125,6 +125,17 @@ fn amplitudes(r: &SimResult, skip_s: f64) -> Res<(BTreeMap<String, f64>, BTreeMa
         m.insert(name.clone(), y.iter().sum::<f64>() / y.len() as f64);
     }
     Ok((a, m))
+}
+
+/// Check the run options at every speed of a sweep (time step against the
+/// mesh frequencies, …) before anything is computed.
+pub fn check_speeds(dt: &Drivetrain, template: &SimOptions, speeds: &[f64]) -> Res<()> {
+    for &rpm in speeds {
+        let mut o = template.clone();
+        o.rpm = rpm;
+        o.validate(dt)?;
+    }
+    Ok(())
 }
 
 /// What a sweep did.
@@ -159,12 +170,7 @@ pub fn sweep(
             si
         )));
     }
-    // validate every speed before computing anything
-    for &rpm in speeds {
-        let mut o = template.clone();
-        o.rpm = rpm;
-        o.validate(dt)?;
-    }
+    check_speeds(dt, template, speeds)?;
     let sdir = dir.join("speeds");
     std::fs::create_dir_all(&sdir)
         .map_err(|e| DrivetrainError::Config(format!("{}: {e}", sdir.display())))?;
@@ -463,7 +469,7 @@ pub fn run_source(
     let motion = platform_motion(&dt.config, &set);
     let reference = dt.platform_reference();
     let mut abs = BTreeMap::new();
-    let k0 = ((o.skip_s / r.dt_out) - 1e-9).ceil().max(0.0) as usize;
+    let k0 = r.first_after(o.skip_s);
     for (ci, name) in r.names.iter().enumerate() {
         let Some((node_name, dof)) = name.rsplit_once('.') else {
             continue;

@@ -26,6 +26,22 @@ pub fn plot_dir() -> Option<&'static Path> {
     PLOT_DIR.get().map(|p| p.as_path())
 }
 
+/// The table `[key]` of the case's `case.toml`, deserialized (the runners'
+/// parameters, e.g. `[input]` or `[model]`).
+pub(crate) fn case_section<T: serde::de::DeserializeOwned>(
+    dir: &Path,
+    key: &str,
+) -> Result<T, String> {
+    let p = dir.join("case.toml");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let f: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    f.get(key)
+        .cloned()
+        .ok_or_else(|| format!("{}: no [{key}]", p.display()))?
+        .try_into()
+        .map_err(|e| format!("{}: [{key}]: {e}", p.display()))
+}
+
 /// Run a `drivetrain/...` case; `None` for other runners.
 pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
     match runner {

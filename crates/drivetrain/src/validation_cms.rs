@@ -49,15 +49,7 @@ mod imp {
     }
 
     fn read<T: serde::de::DeserializeOwned>(dir: &Path) -> Result<T, String> {
-        #[derive(serde::Deserialize)]
-        struct File<T> {
-            model: T,
-        }
-        let p = dir.join("case.toml");
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let f: File<T> =
-            toml::from_str(&text).map_err(|e| format!("{}: [model]: {e}", p.display()))?;
-        Ok(f.model)
+        crate::validation::case_section(dir, "model")
     }
 
     fn set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, String> {

@@ -30,22 +30,7 @@ struct Input {
 
 /// Run the case in `dir`.
 pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    #[derive(serde::Deserialize)]
-    struct File {
-        input: Input,
-    }
-    let p = dir.join("case.toml");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let f: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-    let input: File = File {
-        input: f
-            .get("input")
-            .cloned()
-            .ok_or("case.toml: no [input]")?
-            .try_into()
-            .map_err(|e| format!("{}: [input]: {e}", p.display()))?,
-    };
-    let inp = input.input;
+    let inp: Input = crate::validation::case_section(dir, "input")?;
     let e = |e: crate::error::DrivetrainError| e.to_string();
     let cfg = LoadedConfig::builtin().map_err(e)?;
     let dt = Drivetrain::build(&cfg).map_err(e)?;

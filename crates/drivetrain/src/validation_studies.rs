@@ -16,7 +16,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use fe_core::signal::{Window, amplitude_near, amplitude_spectrum, largest_lines};
+use fe_core::signal::{amplitude_near, largest_lines};
 
 use crate::config::LoadedConfig;
 use crate::model::{Drivetrain, ModelKind};
@@ -35,15 +35,7 @@ struct Input {
 
 /// Run the case in `dir`.
 pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let p = dir.join("case.toml");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let f: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-    let inp: Input = f
-        .get("input")
-        .cloned()
-        .ok_or("case.toml: no [input]")?
-        .try_into()
-        .map_err(|e| format!("{}: [input]: {e}", p.display()))?;
+    let inp: Input = crate::validation::case_section(dir, "input")?;
     let e = |e: crate::error::DrivetrainError| e.to_string();
     let cfg = LoadedConfig::builtin().map_err(e)?;
     let dt = Drivetrain::build(&cfg).map_err(e)?;
@@ -144,20 +136,20 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         "max_tvms_ws_heave_over_wt".into(),
         amp("tvms").max(amp("ws")).max(amp("heave")) / amp("wt"),
     );
-    // spectra of gear 4 θz after the transient (Hann)
-    let spec = |n: &str| -> Result<fe_core::signal::Spectrum, String> {
-        let (_, r) = runs
-            .iter()
-            .find(|(r, _)| r.source == n)
-            .ok_or("missing run")?;
-        let x = r.channel("gear4.theta_z").ok_or("no gear4.theta_z")?;
-        let k0 = ((o.skip_s / r.dt_out) - 1e-9).ceil() as usize;
-        amplitude_spectrum(&x[k0..], r.dt_out, Window::Hann, true).map_err(|x| x.to_string())
-    };
+    // spectra of gear 4 θz after the transient (Hann, mean removed), once per run
+    let spectra: BTreeMap<&str, fe_core::signal::Spectrum> = runs
+        .iter()
+        .map(|(src, r)| {
+            crate::output::channel_spectrum(r, "gear4.theta_z", o.skip_s)
+                .map(|sp| (src.source.as_str(), sp))
+                .map_err(e)
+        })
+        .collect::<Result<_, String>>()?;
+    let spec = |n: &str| spectra.get(n).ok_or_else(|| format!("no run for {n}"));
     let sep = 0.04;
     for n in ["ws", "heave"] {
         let s = spec(n)?;
-        let l = largest_lines(&s, 2, sep);
+        let l = largest_lines(s, 2, sep);
         out.insert(
             format!("{n}_line_hz"),
             l.first().map_or(f64::NAN, |x| x.frequency_hz),
@@ -171,17 +163,17 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         );
     }
     let s = spec("ts")?;
-    let mut l = largest_lines(&s, 3, sep);
+    let mut l = largest_lines(s, 3, sep);
     l.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     for (k, x) in l.iter().enumerate() {
         out.insert(format!("ts_line{}_hz", k + 1), x.frequency_hz);
     }
     for n in ["pitch", "surge"] {
         let s = spec(n)?;
-        let l = largest_lines(&s, 1, sep);
+        let l = largest_lines(s, 1, sep);
         let main = l.first().ok_or("no line")?;
         out.insert(format!("{n}_line_hz"), main.frequency_hz);
-        let h = amplitude_near(&s, 2.0 * main.frequency_hz, 0.03).map_or(0.0, |x| x.amplitude);
+        let h = amplitude_near(s, 2.0 * main.frequency_hz, 0.03).map_or(0.0, |x| x.amplitude);
         out.insert(format!("{n}_2f_over_f"), h / main.amplitude);
     }
     // Table 4: absolute amplitudes of every gear under heave (reported)
@@ -231,14 +223,15 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
             sun,
             true,
         )?;
-        for n in &names {
+        // (the TVMS spectrum of Fig. 7 is drawn by drivetrain/paper-1p5mw)
+        for n in names.iter().filter(|n| **n != "tvms") {
             let sp = spec(n)?;
             let pts: Vec<(f64, f64)> = sp
                 .frequencies_hz
                 .iter()
                 .zip(&sp.amplitudes)
                 .skip(1)
-                .filter(|(f, _)| **f <= if *n == "tvms" { 1000.0 } else { 10.0 })
+                .filter(|(f, _)| **f <= 10.0)
                 .map(|(f, a)| (*f, *a))
                 .collect();
             pl(
@@ -254,7 +247,7 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     let s = spec("all")?;
     out.insert(
         "all_line_hz".into(),
-        largest_lines(&s, 1, sep)
+        largest_lines(s, 1, sep)
             .first()
             .map_or(f64::NAN, |x| x.frequency_hz),
     );

@@ -18,9 +18,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{CoreError, Result};
 
+mod bar;
 mod campbell;
 mod ticks;
 
+pub use bar::BarChart;
 pub use campbell::{CampbellCrossing, CampbellOrder, campbell_plot};
 pub use ticks::TickFormat;
 
@@ -307,29 +309,10 @@ impl LinePlot {
     /// Write the plot; `.svg` gives SVG, `.png` PNG. Written atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         register_font();
-        let ext = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase())
-            .unwrap_or_default();
-        let tmp = crate::output::temp_path(path);
-        let res = match ext.as_str() {
-            "svg" => self.draw(SVGBackend::new(&tmp, self.size).into_drawing_area()),
-            "png" => self.draw(BitMapBackend::new(&tmp, self.size).into_drawing_area()),
-            _ => Err(CoreError::InvalidArgument(format!(
-                "{}: plot files must end in .svg or .png",
-                path.display()
-            ))),
-        };
-        match res.and_then(|_| {
-            std::fs::rename(&tmp, path)
-                .map_err(|e| CoreError::InvalidArgument(format!("{}: {e}", path.display())))
-        }) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                let _ = std::fs::remove_file(&tmp);
-                Err(e)
-            }
-        }
+        write_atomic_plot(path, |tmp, ext| match ext {
+            "svg" => self.draw(SVGBackend::new(tmp, self.size).into_drawing_area()),
+            _ => self.draw(BitMapBackend::new(tmp, self.size).into_drawing_area()),
+        })
     }
 
     fn needs_right_panel(&self) -> bool {
@@ -632,6 +615,33 @@ impl LinePlot {
 }
 
 /// The axis description with the tick format's common factor or offset.
+/// Draw a plot into a temporary sibling of `path` with `draw(tmp, ext)`
+/// (`ext` is `svg` or `png`, by `path`'s extension) and rename it into
+/// place; nothing is left at `path` on an error.
+fn write_atomic_plot(path: &Path, draw: impl FnOnce(&Path, &str) -> Result<()>) -> Result<()> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if ext != "svg" && ext != "png" {
+        return Err(CoreError::InvalidArgument(format!(
+            "{}: plot files must end in .svg or .png",
+            path.display()
+        )));
+    }
+    let tmp = crate::output::temp_path(path);
+    match draw(&tmp, &ext).and_then(|_| {
+        std::fs::rename(&tmp, path)
+            .map_err(|e| CoreError::InvalidArgument(format!("{}: {e}", path.display())))
+    }) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
 fn axis_desc(label: &str, f: &TickFormat) -> String {
     match f.axis_note() {
         Some(note) => format!("{label} [{note}]"),

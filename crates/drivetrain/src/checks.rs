@@ -13,10 +13,10 @@
 use gear_mesh::train::TrainStage;
 
 use crate::config::{
-    BearingConfig, CalibrationConfig, CarrierConfig, DampingConfig, ExcitationsConfig, GearConfig,
-    GeneratorConfig, HandConfig, MaterialConfig, ModelConfig, ReductionConfig, RigidConfig,
-    RingConfig, RotorConfig, ShaftConfig, ShaftDefaults, SimulationConfig, SpringConfig,
-    StageConfig, StageKind, TorsionBoundary, TurbineConfig,
+    BearingConfig, BearingRatingConfig, CalibrationConfig, CarrierConfig, DampingConfig,
+    ExcitationsConfig, FatigueConfig, GearConfig, GeneratorConfig, HandConfig, MaterialConfig,
+    ModelConfig, ReductionConfig, RigidConfig, RingConfig, RotorConfig, ShaftConfig, ShaftDefaults,
+    SimulationConfig, SpringConfig, StageConfig, StageKind, TorsionBoundary, TurbineConfig,
 };
 
 type Check = Result<(), String>;
@@ -371,12 +371,58 @@ impl SpringConfig {
     }
 }
 
+impl BearingRatingConfig {
+    /// C in (0, 1e6] kN, e in (0, 100], X and Y in [0, 10] with X + Y > 0.
+    pub fn validate(&self, what: &str) -> Check {
+        positive(&format!("{what}.c_kn"), self.c_kn, 1e6)?;
+        if let Some(e) = self.e {
+            positive(&format!("{what}.e"), e, 100.0)?;
+        }
+        for (key, xy) in [("xy_low", self.xy_low), ("xy_high", self.xy_high)] {
+            within(&format!("{what}.{key}[0]"), xy[0], 0.0, 10.0)?;
+            within(&format!("{what}.{key}[1]"), xy[1], 0.0, 10.0)?;
+            if xy[0] + xy[1] <= 0.0 {
+                return Err(format!("{what}.{key}: X + Y must be > 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl FatigueConfig {
+    /// Stress numbers in (0, 5000] N/mm², factors in [0.5, 10], Y_F and
+    /// Y_S in [1, 5] (wide bounds of method B's values), 2–10,000 bins.
+    pub fn validate(&self) -> Check {
+        positive("fatigue.sigma_h_lim_mpa", self.sigma_h_lim_mpa, 5000.0)?;
+        positive("fatigue.sigma_f_lim_mpa", self.sigma_f_lim_mpa, 5000.0)?;
+        for (n, v) in [
+            ("application_factor", self.application_factor),
+            ("dynamic_factor", self.dynamic_factor),
+            ("face_load_factor", self.face_load_factor),
+            ("transverse_load_factor", self.transverse_load_factor),
+        ] {
+            within(&format!("fatigue.{n}"), v, 0.5, 10.0)?;
+        }
+        within("fatigue.form_factor", self.form_factor, 1.0, 5.0)?;
+        within(
+            "fatigue.stress_correction_factor",
+            self.stress_correction_factor,
+            1.0,
+            5.0,
+        )?;
+        count("fatigue.load_bins", self.load_bins as u64, 2, 10_000)
+    }
+}
+
 impl BearingConfig {
-    /// Values, the optional symmetric matrix, and the station on its shaft
-    /// (a carrier bearing has no `z_m`).
+    /// Values, the optional symmetric matrix, the rating, and the station
+    /// on its shaft (a carrier bearing has no `z_m`).
     pub fn validate(&self, c: &ModelConfig) -> Check {
         let what = format!("bearings.{}", self.name);
         spring_ok(&what, &self.stiffness, &self.damping)?;
+        if let Some(r) = &self.rating {
+            r.validate(&format!("{what}.rating"))?;
+        }
         if let Some(k) = &self.stiffness_matrix {
             for r in 0..6 {
                 for col in 0..6 {

@@ -18,8 +18,8 @@ use clap::Args;
 use crate::emit;
 use fatigue::{Cycle, DelAccumulator, RainflowCounter, RainflowOptions, RangeMeanMatrix};
 
-/// Wöhler exponents of the reported DELs and their JSON keys.
-const EXPONENTS: [(f64, &str); 3] = [(3.0, "m3"), (6.6, "m6.6"), (10.0, "m10")];
+// Wöhler exponents of the reported DELs and their JSON keys.
+use drivetrain::rating::DEL_EXPONENTS as EXPONENTS;
 
 /// Arguments of `drivetrain rainflow`.
 #[derive(Args)]

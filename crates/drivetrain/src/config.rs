@@ -46,6 +46,10 @@ pub struct ModelConfig {
     /// Alternative output names of nodes (`gear4 = "stage3.pinion"`).
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub aliases: AliasesConfig,
+    /// Gear rating settings of the fatigue outputs (ISO 6336); default
+    /// case-carburized gears with every load factor 1.
+    #[serde(default, skip_serializing_if = "FatigueConfig::is_default")]
+    pub fatigue: FatigueConfig,
 }
 
 /// Turbine data (paper Table 3) and the mean wind.
@@ -324,6 +328,100 @@ pub struct BearingConfig {
     /// Calibration factor of its stiffness (default `shaft_bearing`).
     #[serde(default)]
     pub calibration: BearingGroup,
+    /// Catalogue rating for the ISO 281 life (none: no life is computed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rating: Option<BearingRatingConfig>,
+}
+
+/// Rolling element type of a rated bearing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RollingElementConfig {
+    /// Ball bearing (life exponent 3).
+    Ball,
+    /// Roller bearing (life exponent 10/3).
+    Roller,
+}
+
+/// A bearing's catalogue data for ISO 281 (docs/theory/fatigue.md §5).
+/// The radial force is the resultant of the bearing force's x and y
+/// components, the axial force its z component.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingRatingConfig {
+    /// `ball` or `roller`.
+    pub element: RollingElementConfig,
+    /// Basic dynamic load rating C (kN).
+    pub c_kn: f64,
+    /// Limit e of `F_a/F_r` between the two `(X, Y)` pairs (–); default:
+    /// none (the bearing is rated for radial load only, `P = F_r`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub e: Option<f64>,
+    /// `(X, Y)` for `F_a/F_r ≤ e` (–), default `[1, 0]`.
+    #[serde(default = "default_xy_low")]
+    pub xy_low: [f64; 2],
+    /// `(X, Y)` for `F_a/F_r > e` (–), default `[1, 0]`.
+    #[serde(default = "default_xy_low")]
+    pub xy_high: [f64; 2],
+}
+
+fn default_xy_low() -> [f64; 2] {
+    [1.0, 0.0]
+}
+
+/// Gear rating settings (ISO 6336-1/-2/-3/-6; docs/theory/fatigue.md §4)
+/// used for every mesh. The load factors default to 1 because the
+/// simulated mesh force already holds the dynamic and load-sharing effects
+/// the factors stand for (K_A, K_v, K_γ); K_Hβ stays 1 until meshes carry
+/// a face load distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FatigueConfig {
+    /// Allowable contact stress number σ_Hlim (N/mm²), default 1500
+    /// (case-carburized, ISO 6336-5 quality MQ).
+    pub sigma_h_lim_mpa: f64,
+    /// Nominal bending stress number σ_Flim (N/mm²), default 500
+    /// (case-carburized, MQ; σ_FE = 1000 N/mm²).
+    pub sigma_f_lim_mpa: f64,
+    /// Application factor K_A (–).
+    pub application_factor: f64,
+    /// Dynamic factor K_v (–).
+    pub dynamic_factor: f64,
+    /// Face load factors K_Hβ = K_Fβ (–).
+    pub face_load_factor: f64,
+    /// Transverse load factors K_Hα = K_Fα (–).
+    pub transverse_load_factor: f64,
+    /// Tooth form factor Y_F of every gear, ISO 6336-3 method B (–),
+    /// default 1.5 (docs/theory/fatigue.md §6).
+    pub form_factor: f64,
+    /// Stress correction factor Y_S of every gear, method B (–), default 2.1.
+    pub stress_correction_factor: f64,
+    /// Load levels of the load duration and revolution tables.
+    pub load_bins: usize,
+}
+
+impl Default for FatigueConfig {
+    fn default() -> Self {
+        FatigueConfig {
+            sigma_h_lim_mpa: 1500.0,
+            sigma_f_lim_mpa: 500.0,
+            application_factor: 1.0,
+            dynamic_factor: 1.0,
+            face_load_factor: 1.0,
+            transverse_load_factor: 1.0,
+            form_factor: 1.5,
+            stress_correction_factor: 2.1,
+            load_bins: 50,
+        }
+    }
+}
+
+impl FatigueConfig {
+    /// Whether every setting is the default (then it is not serialized,
+    /// so descriptions without `[fatigue]` keep their fingerprints).
+    pub fn is_default(&self) -> bool {
+        *self == FatigueConfig::default()
+    }
 }
 
 /// A diagonal spring-damper.
@@ -943,6 +1041,7 @@ impl ModelConfig {
         self.excitations.validate()?;
         self.simulation.validate()?;
         self.calibration.validate()?;
+        self.fatigue.validate()?;
         let gb = crate::topology::Gearbox::of(self)?;
         let o = crate::simulate::SimOptions::from_config(self, crate::simulate::ExcitationSet::ALL);
         o.validate_with(&gb).map_err(|e| format!("simulation: {e}"))

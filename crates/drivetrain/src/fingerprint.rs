@@ -5,8 +5,8 @@
 //! The fingerprint is the SHA-256 of a [`RunKey`]: the parsed, validated
 //! description serialized to JSON (so comments, key order and number
 //! spelling of the TOML file do not matter), the excitations, duration,
-//! skipped transient, time step, output interval, turbulence seed and
-//! [`FORMAT_VERSION`]. The fields are stored beside the hash so that a
+//! skipped transient, time step, output interval, turbulence seed, mean
+//! wind and [`FORMAT_VERSION`]. The fields are stored beside the hash so that a
 //! mismatch can be explained field by field. Cost: one serialization and
 //! hash of the description (microseconds).
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,8 @@ pub struct RunKey {
     pub output_every: usize,
     /// Turbulence seed.
     pub seed: u64,
+    /// Mean free wind speed (m/s).
+    pub mean_wind_m_s: f64,
 }
 
 fn sha256_hex(bytes: &[u8]) -> String {
@@ -64,6 +66,7 @@ impl RunKey {
             dt_s: o.dt_s,
             output_every: o.output_every,
             seed: o.seed,
+            mean_wind_m_s: o.mean_wind_m_s,
         })
     }
 
@@ -108,6 +111,11 @@ impl RunKey {
             other.output_every.to_string(),
         );
         f("seed", self.seed.to_string(), other.seed.to_string());
+        f(
+            "mean_wind_m_s",
+            self.mean_wind_m_s.to_string(),
+            other.mean_wind_m_s.to_string(),
+        );
         d
     }
 }

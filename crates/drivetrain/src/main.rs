@@ -97,6 +97,7 @@ fn parse_excitation(s: &str) -> Result<ExcitationSet, String> {
     ExcitationSet::parse(s).map_err(|e| e.to_string())
 }
 
+mod cmd_lifetime;
 mod cmd_rainflow;
 
 #[derive(Parser)]
@@ -148,6 +149,10 @@ enum Command {
     FeModal(FeModalCmd),
     /// Rainflow count (ASTM E1049-85) of one channel of a CSV time series, with DELs.
     Rainflow(cmd_rainflow::RainflowArgs),
+    /// Lifetime load-case set (wind bins × seeds; resumable, shardable):
+    /// ISO 6336 gear damage and ISO 281 bearing life over the design life.
+    /// `lifetime merge DIR...` joins shards.
+    Lifetime(cmd_lifetime::LifetimeCmd),
 }
 
 /// The arguments of `drivetrain run`.
@@ -359,7 +364,11 @@ struct SimulateCmd {
     /// Turbulence seed; default: the description's.
     #[arg(long)]
     seed: Option<u64>,
-    /// Output folder for time series, spectra and plots.
+    /// Mean free wind speed (m/s); default: the description's.
+    #[arg(long)]
+    wind: Option<f64>,
+    /// Output folder for time series, spectra, plots and the fatigue
+    /// outputs (fatigue.json, fatigue_loads.csv).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Print exactly one JSON object (the summary) on stdout.
@@ -407,6 +416,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Rainflow(args) => cmd_rainflow::run(args),
+        Command::Lifetime(c) => c.run(),
         Command::FeModal(c) => c.run(),
         Command::Run(c) => c.run(),
         Command::Config(c) => c.run(),
@@ -586,6 +596,7 @@ impl SimulateCmd {
             rpm,
             model,
             seed,
+            wind,
             out,
             json,
             quiet,
@@ -612,6 +623,9 @@ impl SimulateCmd {
         if let Some(v) = seed {
             o.seed = v;
         }
+        if let Some(v) = wind {
+            o.mean_wind_m_s = v;
+        }
         if o.skip_s >= o.duration_s {
             o.skip_s = 0.2 * o.duration_s;
         }
@@ -631,6 +645,7 @@ fn check_simulation(
     force: bool,
 ) -> Result<Option<OutputDir>> {
     o.validate_with(&gearbox(&cfg.model)?)?;
+    drivetrain::simulate::check_mean_wind(&cfg.model, o.mean_wind_m_s)?;
     let size = ModelSize::of(cfg)?;
     Estimate::simulate(&size, &cfg.model, kind, o).check()?;
     let mut s = spec("--out", "simulate", force);
@@ -1027,6 +1042,8 @@ fn simulate_cmd(
     });
     if let Some(d) = dir {
         drivetrain::output::write_run(&d, &r, &spectra, &summary)?;
+        let fatigue = drivetrain::rating::evaluate(dt, &r, o)?;
+        drivetrain::output::write_fatigue(&d, &fatigue)?;
         let p = d.finish()?;
         if !json && !quiet {
             eprintln!("wrote {}", p.display());

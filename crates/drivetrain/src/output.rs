@@ -268,3 +268,17 @@ pub fn write_run(
     write_text(&dir.file("summary.json"), &text)?;
     Ok(())
 }
+
+/// Write the design outputs of a run: `fatigue.json` (every mesh's DELs and
+/// ISO 6336 damage, every rated bearing's ISO 281 life;
+/// [`crate::rating::RunFatigue`]) and `fatigue_loads.csv` (the load
+/// duration and cycle distributions) into `dir`.
+pub fn write_fatigue(dir: &OutputDir, f: &crate::rating::RunFatigue) -> Res<()> {
+    let text =
+        serde_json::to_string_pretty(f).map_err(|e| DrivetrainError::Model(e.to_string()))?;
+    write_text(&dir.file("fatigue.json"), &text)?;
+    write_text(
+        &dir.file("fatigue_loads.csv"),
+        &crate::rating::load_tables_csv(f),
+    )
+}

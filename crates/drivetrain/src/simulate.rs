@@ -142,6 +142,9 @@ pub struct SimOptions {
     pub rpm: f64,
     /// Turbulence seed (overrides the description's).
     pub seed: u64,
+    /// Mean free wind speed (m/s), default the description's
+    /// `turbine.mean_wind_m_s`.
+    pub mean_wind_m_s: f64,
     /// Output every n-th step.
     pub output_every: usize,
     /// Start-up transient skipped in the amplitudes (s).
@@ -157,6 +160,7 @@ impl SimOptions {
             dt_s: c.simulation.dt_s,
             rpm: c.turbine.rated_rotor_speed_rpm,
             seed: c.excitations.turbulence.seed,
+            mean_wind_m_s: c.turbine.mean_wind_m_s,
             output_every: c.simulation.output_every,
             skip_s: c.simulation.skip_s,
         }
@@ -168,6 +172,7 @@ impl SimOptions {
     /// Check the options against the model before computing, see
     /// [`SimOptions::validate_with`].
     pub fn validate(&self, dt: &Drivetrain) -> Res<()> {
+        check_mean_wind(&dt.config, self.mean_wind_m_s)?;
         self.validate_with(&dt.gearbox)
     }
 
@@ -188,6 +193,7 @@ impl SimOptions {
         ))?;
         c(within("--dt", self.dt_s, DT_RANGE_S.0, DT_RANGE_S.1))?;
         c(crate::checks::positive("--rpm", self.rpm, 1000.0))?;
+        c(crate::checks::positive("--wind", self.mean_wind_m_s, 100.0))?;
         if self.output_every == 0 {
             return bad("output_every must be ≥ 1".into());
         }
@@ -213,6 +219,22 @@ impl SimOptions {
             ));
         }
         Ok(())
+    }
+}
+
+/// The mean wind `v` (m/s) within the turbine's operating range
+/// (cut-in to cut-out); outside it the turbine idles and no run is made.
+pub fn check_mean_wind(c: &ModelConfig, v: f64) -> Res<()> {
+    let t = &c.turbine;
+    if v >= t.cut_in_m_s && v <= t.cut_out_m_s {
+        Ok(())
+    } else {
+        Err(DrivetrainError::Config(format!(
+            "--wind {}: outside the operating range {}–{} m/s (cut-in to cut-out)",
+            crate::checks::short(v),
+            crate::checks::short(t.cut_in_m_s),
+            crate::checks::short(t.cut_out_m_s)
+        )))
     }
 }
 
@@ -313,7 +335,7 @@ pub fn platform_motion(c: &ModelConfig, e: &ExcitationSet) -> PlatformMotion {
 pub fn aero_torque(c: &ModelConfig, o: &SimOptions) -> Res<(AeroTorque, f64)> {
     let werr = |e: wind_loads::WindError| DrivetrainError::Config(format!("wind: {e}"));
     let tb = turbine(c, o.rpm);
-    let v0 = c.turbine.mean_wind_m_s;
+    let v0 = o.mean_wind_m_s;
     let mean = tb.steady_torque(v0).map_err(werr)?;
     let base = AeroTorque::new(tb).map_err(werr)?;
     let e = &o.excitation;
@@ -367,13 +389,15 @@ pub fn simulate(
     let steps = (o.duration_s / o.dt_s).round() as usize;
     let mut rec = Recorder::new(&setup, outs, rows, system.n(), steps / o.output_every + 1);
     let warnings = integrate(system.as_mut(), &setup, u0, steps, &mut rec, progress)?;
+    let (mut names, mut channels) = (names, rec.channels);
+    add_radial_forces(dt, &mut names, &mut channels);
     Ok(SimResult {
         kind: model.kind,
         dofs: system.n(),
         dt_out: o.dt_s * o.output_every as f64,
         times: rec.times,
         names,
-        channels: rec.channels,
+        channels,
         steps,
         seconds: t_start.elapsed().as_secs_f64(),
         mean_torque_n_m: setup.t0,
@@ -500,7 +524,39 @@ fn output_channels(dt: &Drivetrain, model: &LinearModel) -> (Vec<String>, Vec<Ou
             mesh: Some(m),
         });
     }
+    for b in &dt.bearings {
+        for (r, axis) in ["x", "y", "z"].iter().enumerate() {
+            let w: Vec<(usize, f64)> = (0..6)
+                .filter(|&d| b.stiffness[r][d] != 0.0)
+                .filter_map(|d| model.coordinate(b.node, d).map(|i| (i, b.stiffness[r][d])))
+                .collect();
+            names.push(format!("bearing.{}.force_{axis}", b.name));
+            outs.push(Output { w, mesh: None });
+        }
+    }
     (names, outs)
+}
+
+/// Append `bearing.<name>.force_radial = hypot(force_x, force_y)` (N) after
+/// each bearing's `force_z`.
+fn add_radial_forces(dt: &Drivetrain, names: &mut Vec<String>, channels: &mut Vec<Vec<f64>>) {
+    for b in &dt.bearings {
+        let find = |axis: &str, names: &[String]| {
+            let n = format!("bearing.{}.force_{axis}", b.name);
+            names.iter().position(|x| *x == n)
+        };
+        let (Some(ix), Some(iy), Some(iz)) = (find("x", names), find("y", names), find("z", names))
+        else {
+            continue;
+        };
+        let radial: Vec<f64> = channels[ix]
+            .iter()
+            .zip(&channels[iy])
+            .map(|(x, y)| x.hypot(*y))
+            .collect();
+        names.insert(iz + 1, format!("bearing.{}.force_radial", b.name));
+        channels.insert(iz + 1, radial);
+    }
 }
 
 /// A system in integrator coordinates, its initial state and the output rows.

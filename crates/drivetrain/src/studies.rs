@@ -220,17 +220,49 @@ fn io_err(p: &Path, e: std::io::Error) -> DrivetrainError {
     DrivetrainError::Config(format!("{}: {e}", p.display()))
 }
 
-/// What a sweep did.
+/// What a resumable batch (a sweep's speeds, a lifetime set's cases) did,
+/// items named by `K`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SweepReport {
-    /// Speeds this shard owns.
+pub struct BatchReport<K> {
+    /// Items this shard owns.
     pub owned: usize,
-    /// Speeds computed now.
-    pub computed: Vec<f64>,
-    /// Speeds found finished and skipped.
-    pub skipped: Vec<f64>,
+    /// Items computed now.
+    pub computed: Vec<K>,
+    /// Items found finished and skipped.
+    pub skipped: Vec<K>,
     /// Wall time (s).
     pub seconds: f64,
+}
+
+/// What a sweep did (speeds in rpm).
+pub type SweepReport = BatchReport<f64>;
+
+/// Compute `todo` on `jobs` threads, each item by `one` (which writes its
+/// own result file and returns its name), reporting the finished fraction
+/// after each; the first error ends the batch.
+pub fn compute_parallel<T: Sync, K: Send>(
+    todo: &[T],
+    jobs: usize,
+    one: &(dyn Fn(&T) -> Res<K> + Sync),
+    progress: &(dyn Fn(f64) + Sync),
+) -> Res<Vec<K>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.clamp(1, todo.len().max(1)))
+        .build()
+        .map_err(|e| DrivetrainError::Model(format!("thread pool: {e}")))?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let n_todo = todo.len().max(1);
+    let results: Vec<Res<K>> = pool.install(|| {
+        todo.par_iter()
+            .map(|item| {
+                let k = one(item)?;
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n as f64 / n_todo as f64);
+                Ok(k)
+            })
+            .collect()
+    });
+    results.into_iter().collect()
 }
 
 /// Run (or resume) a sweep into `dir/speeds/`: speeds whose result file
@@ -265,29 +297,14 @@ pub fn sweep(
         .collect();
     let t0 = std::time::Instant::now();
     let (skipped, todo) = sort_existing(&sdir, &owned, key, &fingerprint, force)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.clamp(1, todo.len().max(1)))
-        .build()
-        .map_err(|e| DrivetrainError::Model(format!("thread pool: {e}")))?;
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let n_todo = todo.len().max(1);
-    let results: Vec<Res<f64>> = pool.install(|| {
-        todo.par_iter()
-            .map(|&rpm| {
-                let res = run_speed(dt, model, template, key, &fingerprint, rpm)?;
-                let text = serde_json::to_string_pretty(&res)
-                    .map_err(|e| DrivetrainError::Model(e.to_string()))?;
-                fe_core::output::write_atomic(&sdir.join(speed_file(rpm)), text.as_bytes())?;
-                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(k as f64 / n_todo as f64);
-                Ok(rpm)
-            })
-            .collect()
-    });
-    let mut computed = Vec::new();
-    for r in results {
-        computed.push(r?);
-    }
+    let one = |&rpm: &f64| -> Res<f64> {
+        let res = run_speed(dt, model, template, key, &fingerprint, rpm)?;
+        let text = serde_json::to_string_pretty(&res)
+            .map_err(|e| DrivetrainError::Model(e.to_string()))?;
+        fe_core::output::write_atomic(&sdir.join(speed_file(rpm)), text.as_bytes())?;
+        Ok(rpm)
+    };
+    let computed = compute_parallel(&todo, jobs, &one, progress)?;
     Ok(SweepReport {
         owned: owned.len(),
         computed,

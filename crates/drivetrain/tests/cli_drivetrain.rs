@@ -278,63 +278,20 @@ fn sweep_cmd(out: &Path) -> Command {
 }
 
 fn speed_files(dir: &Path) -> Vec<(String, String)> {
-    let mut v: Vec<(String, String)> = std::fs::read_dir(dir.join("speeds"))
-        .map(|rd| {
-            rd.filter_map(|e| e.ok())
-                .filter(|e| {
-                    let n = e.file_name().to_string_lossy().into_owned();
-                    n.starts_with("rpm_") && n.ends_with(".json")
-                })
-                .map(|e| {
-                    (
-                        e.file_name().to_string_lossy().into_owned(),
-                        std::fs::read_to_string(e.path()).unwrap_or_default(),
-                    )
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
+    common::result_files(dir, "speeds", "rpm_")
 }
 
-/// The same speeds with the same results. Numbers are compared to 1e-12
-/// relative: two processes may differ in the last bit because the SIMD
-/// kernels of the dense linear algebra (faer/gemm) split a product
-/// differently for differently aligned buffers.
+/// The same speeds with the same results (numbers to 1e-12 relative,
+/// [`common::assert_json_close`]).
 fn same_results(a: &[(String, String)], b: &[(String, String)]) {
     assert_eq!(
         a.iter().map(|x| &x.0).collect::<Vec<_>>(),
         b.iter().map(|x| &x.0).collect::<Vec<_>>()
     );
-    fn cmp(x: &serde_json::Value, y: &serde_json::Value, at: &str) {
-        match (x, y) {
-            (serde_json::Value::Object(p), serde_json::Value::Object(q)) => {
-                assert_eq!(p.len(), q.len(), "{at}");
-                for (k, v) in p {
-                    cmp(v, &q[k], &format!("{at}.{k}"));
-                }
-            }
-            (serde_json::Value::Array(p), serde_json::Value::Array(q)) => {
-                assert_eq!(p.len(), q.len(), "{at}");
-                for (i, (v, w)) in p.iter().zip(q).enumerate() {
-                    cmp(v, w, &format!("{at}[{i}]"));
-                }
-            }
-            (serde_json::Value::Number(p), serde_json::Value::Number(q)) => {
-                let (p, q) = (p.as_f64().unwrap(), q.as_f64().unwrap());
-                assert!(
-                    (p - q).abs() <= 1e-12 * p.abs().max(q.abs()),
-                    "{at}: {p} vs {q}"
-                );
-            }
-            _ => assert_eq!(x, y, "{at}"),
-        }
-    }
     for ((name, ta), (_, tb)) in a.iter().zip(b) {
         let va: serde_json::Value = serde_json::from_str(ta).unwrap();
         let vb: serde_json::Value = serde_json::from_str(tb).unwrap();
-        cmp(&va, &vb, name);
+        common::assert_json_close(&va, &vb, name);
     }
 }
 

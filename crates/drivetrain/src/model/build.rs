@@ -17,7 +17,7 @@ use gear_mesh::{MeshStiffness, PlanetaryNodes, PlanetaryParams, RingModel};
 use super::components::{
     carrier_mesh, contact_window, make_component, read_mesh, ring_mesh, set_nodes,
 };
-use super::{Component, ComponentKind, Drivetrain, MeshInfo, Registry, Res};
+use super::{BearingInfo, Component, ComponentKind, Drivetrain, MeshInfo, MeshPair, Registry, Res};
 use crate::config::{
     BearingGroup, GearConfig, LoadedConfig, MaterialConfig, ModelConfig, RigidConfig, ShaftConfig,
     StageConfig, TorsionBoundary,
@@ -112,6 +112,7 @@ struct Build<'a> {
     carrier_bearing_node: BTreeMap<String, usize>,
     bearing_nodes: Vec<Option<usize>>,
     mesh_info: Vec<MeshInfo>,
+    bearing_info: Vec<BearingInfo>,
 }
 
 impl Drivetrain {
@@ -137,6 +138,7 @@ impl Drivetrain {
             carrier_bearing_node: BTreeMap::new(),
             bearing_nodes: vec![None; c.bearings.len()],
             mesh_info: Vec::new(),
+            bearing_info: Vec::new(),
         };
         let meshes = b.stages()?;
         b.carriers(&meshes)?;
@@ -153,6 +155,7 @@ impl Drivetrain {
             components,
             beams,
             mesh_info,
+            bearing_info,
             ..
         } = b;
         Ok(Drivetrain {
@@ -160,6 +163,7 @@ impl Drivetrain {
             gearbox: gb,
             meshes,
             mesh_info,
+            bearings: bearing_info,
             positions: reg.positions,
             named: reg.named,
             rotor_node,
@@ -212,7 +216,11 @@ impl Build<'_> {
                         self.stations
                             .insert(format!("{}.{member}", sc.name), (sc.z_m, node));
                     }
-                    self.mesh_info(&m, &[format!("{}.wheel-pinion", sc.name)]);
+                    self.mesh_info(
+                        &sc.name,
+                        &m,
+                        &[(format!("{}.wheel-pinion", sc.name), MeshPair::WheelPinion)],
+                    );
                     m
                 }
             };
@@ -222,11 +230,19 @@ impl Build<'_> {
         Ok(TrainMeshes::new(built, self.gb.train.member_speed.clone()))
     }
 
-    fn mesh_info(&mut self, m: &StageMeshes, names: &[String]) {
-        for (e, name) in m.elements().iter().zip(names) {
+    fn mesh_info(&mut self, stage: &str, m: &StageMeshes, names: &[(String, MeshPair)]) {
+        let stage = self
+            .c
+            .stages
+            .iter()
+            .position(|s| s.name == stage)
+            .unwrap_or_default();
+        for (e, (name, pair)) in m.elements().iter().zip(names) {
             let model = e.stiffness_model();
             self.mesh_info.push(MeshInfo {
                 name: self.reg.display(name),
+                stage,
+                pair: *pair,
                 element: e.clone(),
                 mean_k: model.mean(),
                 min_max_k: model.min_max(),
@@ -304,9 +320,11 @@ impl Build<'_> {
             self.elements.push(gear_disk(pl, gp)?);
         }
         self.stations.insert(format!("{st}.sun"), (sc.z_m, sun));
-        let mut names: Vec<String> = (1..=n).map(|k| format!("{st}.sun-planet{k}")).collect();
-        names.extend((1..=n).map(|k| format!("{st}.planet{k}-ring")));
-        self.mesh_info(&m, &names);
+        let mut names: Vec<(String, MeshPair)> = (1..=n)
+            .map(|k| (format!("{st}.sun-planet{k}"), MeshPair::SunPlanet))
+            .collect();
+        names.extend((1..=n).map(|k| (format!("{st}.planet{k}-ring"), MeshPair::PlanetRing)));
+        self.mesh_info(st, &m, &names);
         Ok(m)
     }
 
@@ -704,6 +722,12 @@ impl Build<'_> {
             )?));
             self.reg
                 .name(&format!("bearing.{}", bc.name), node, false)?;
+            self.bearing_info.push(BearingInfo {
+                name: bc.name.clone(),
+                node,
+                stiffness: k,
+                at: bc.at.clone(),
+            });
         }
         Ok(())
     }

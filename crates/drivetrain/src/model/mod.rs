@@ -101,12 +101,45 @@ pub struct NamedNode {
 pub struct MeshInfo {
     /// Name, e.g. `sun-planet1`, `planet1-ring`, `gear1-gear2`.
     pub name: String,
+    /// Index of its stage in the description.
+    pub stage: usize,
+    /// Which members of the stage mesh (gear 1 first).
+    pub pair: MeshPair,
     /// The time-varying element (positions set from the angles).
     pub element: MeshElement,
     /// Mean stiffness k̄ (N/m) used in K̄.
     pub mean_k: f64,
     /// Minimum and maximum of k(τ) (N/m).
     pub min_max_k: (f64, f64),
+}
+
+/// The members of a stage that a mesh joins, gear 1 (the one named first
+/// in the mesh name) first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshPair {
+    /// Sun (gear 1) and a planet (gear 2).
+    SunPlanet,
+    /// A planet (gear 1) and the ring (gear 2, internal teeth).
+    PlanetRing,
+    /// Wheel (gear 1) and pinion (gear 2) of a parallel stage.
+    WheelPinion,
+}
+
+/// A bearing of the description as built: its node and its spring to
+/// ground. The force on the bearing (shaft on housing) is
+/// `stiffness · u(node)` in the global frame (N, N·m); the damping force
+/// is not included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingInfo {
+    /// Name in the description.
+    pub name: String,
+    /// System node it supports.
+    pub node: usize,
+    /// Its 6×6 stiffness after calibration (N/m, N/rad, N·m/rad; DOF
+    /// order ux, uy, uz, θx, θy, θz).
+    pub stiffness: [[f64; 6]; 6],
+    /// What it sits on: a shaft name or `<stage>.carrier`.
+    pub at: String,
 }
 
 /// What a shell component is (for its number of kept modes).
@@ -324,6 +357,8 @@ pub struct Drivetrain {
     pub meshes: TrainMeshes,
     /// Mesh names and stiffness statistics (same order as `meshes`).
     pub mesh_info: Vec<MeshInfo>,
+    /// The description's bearings, in its order.
+    pub bearings: Vec<BearingInfo>,
     /// System node positions (m).
     pub positions: Vec<[f64; 3]>,
     /// Named nodes (all kept in the reduced model).

@@ -86,6 +86,11 @@ mkdir -p "$scratch"/{state,spool,run,log}
 # Each start gets fresh logs, so a failure shows this start's messages only.
 rm -f "$scratch"/log/*
 
+# The node's memory (MB, 512 MB left to the system): without RealMemory
+# slurmd reports 1 MB and every job that asks for memory (--mem) is refused
+# with "Requested node configuration is not available".
+real_memory_mb=$(($(awk '/^MemTotal:/ {print $2}' /proc/meminfo) / 1024 - 512))
+
 # --------------------------------------------------------------- slurm.conf
 mkdir -p /etc/slurm
 if [[ -f "$conf" ]] && ! grep -qxF "$marker" "$conf"; then
@@ -134,7 +139,7 @@ SlurmctldLogFile=$scratch/log/slurmctld.log
 SlurmdLogFile=$scratch/log/slurmd.log
 SlurmctldDebug=info
 SlurmdDebug=info
-NodeName=$node NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
+NodeName=$node NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=$real_memory_mb State=UNKNOWN
 PartitionName=ci Nodes=$node Default=YES MaxTime=INFINITE State=UP
 CONF
 

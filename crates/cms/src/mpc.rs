@@ -194,6 +194,284 @@ pub struct ConstrainedComponent {
 
 const GONE: usize = usize::MAX;
 
+/// A column of `G`: reference DOF `j` of constraint `c` (`Ref(c, j)`) or an
+/// original free DOF that stays a coordinate (`Free(f)`).
+enum Col {
+    Ref(usize, usize),
+    Free(usize),
+}
+
+/// A row of `G` for an eliminated free DOF: `(free dof, [(column, value)])`.
+type Row = (usize, Vec<(Col, f64)>);
+
+/// The rows of `G` that one constraint (index `ci`) contributes.
+struct RowBuilder<'a> {
+    ci: usize,
+    kind: &'static str,
+    dofs: &'a DofMap,
+    eliminated: &'a mut [bool],
+    rows: &'a mut Vec<Row>,
+}
+
+impl RowBuilder<'_> {
+    fn err(&self, message: String) -> CmsError {
+        CmsError::Constraint {
+            index: self.ci,
+            kind: self.kind,
+            message,
+        }
+    }
+
+    /// The free index of DOF `d` of `node` (an error when fixed or tied).
+    fn free(&self, node: usize, d: usize) -> Result<usize> {
+        self.dofs.free_index(node * 6 + d).ok_or_else(|| {
+            self.err(format!(
+                "{} is fixed or tied",
+                fe_core::NodeDof::of_global(node * 6 + d)
+            ))
+        })
+    }
+
+    /// Eliminate free DOF `f`, written as `row`.
+    fn eliminate(&mut self, f: usize, row: Vec<(Col, f64)>) {
+        self.eliminated[f] = true;
+        self.rows.push((f, row));
+    }
+
+    /// RBE2: each node follows the reference rigidly.
+    fn rbe2(&mut self, r: &Rbe2, coords: &[[f64; 3]]) -> Result<()> {
+        for &node in &r.nodes {
+            let x = coords[node];
+            let d = [
+                x[0] - r.reference[0],
+                x[1] - r.reference[1],
+                x[2] - r.reference[2],
+            ];
+            let b = rigid_b(d);
+            for t in 0..3 {
+                let f = self.free(node, t)?;
+                let row = (0..6)
+                    .filter(|&j| b[t][j] != 0.0)
+                    .map(|j| (Col::Ref(self.ci, j), b[t][j]))
+                    .collect();
+                self.eliminate(f, row);
+            }
+            if r.rotations {
+                for t in 3..6 {
+                    let f = self.free(node, t)?;
+                    self.eliminate(f, vec![(Col::Ref(self.ci, t), 1.0)]);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The weights of an RBE3 (1 each when none are given), checked.
+    fn rbe3_node_weights(&self, r: &Rbe3) -> Result<Vec<f64>> {
+        match &r.weights {
+            Some(w) => {
+                if w.len() != r.nodes.len() {
+                    return Err(self.err(format!(
+                        "{} weights for {} nodes",
+                        w.len(),
+                        r.nodes.len()
+                    )));
+                }
+                if let Some(v) = w.iter().find(|v| !(**v > 0.0) || !v.is_finite()) {
+                    return Err(self.err(format!("weight {v} is not positive")));
+                }
+                Ok(w.clone())
+            }
+            None => Ok(vec![1.0; r.nodes.len()]),
+        }
+    }
+
+    /// RBE3: the six reference DOFs replace six independent translations
+    /// (the pivot columns of `W`), which are eliminated:
+    /// `u_a = W_a⁻¹ (u_r − W_c u_c)`.
+    fn rbe3(&mut self, r: &Rbe3, coords: &[[f64; 3]]) -> Result<()> {
+        let w = self.rbe3_node_weights(r)?;
+        let xs: Vec<[f64; 3]> = r.nodes.iter().map(|&i| coords[i]).collect();
+        let wm = rbe3_weights(r.reference, &xs, &w).map_err(|m| self.err(m))?;
+        let mut cols = Vec::with_capacity(3 * r.nodes.len());
+        for &node in &r.nodes {
+            for t in 0..3 {
+                cols.push(self.free(node, t)?);
+            }
+        }
+        let pivots = pivot_columns(&wm)
+            .ok_or_else(|| self.err("rank-deficient interpolation (collinear nodes?)".into()))?;
+        let wa: Vec<Vec<f64>> = wm
+            .iter()
+            .map(|row| pivots.iter().map(|&q| row[q]).collect())
+            .collect();
+        let ncol = cols.len();
+        let rhs: Vec<Vec<f64>> = (0..6)
+            .map(|p| {
+                let mut v = vec![0.0; 6 + ncol];
+                v[p] = 1.0;
+                for q in 0..ncol {
+                    if !pivots.contains(&q) {
+                        v[6 + q] = -wm[p][q];
+                    }
+                }
+                v
+            })
+            .collect();
+        let rhs = solve_dense(wa, rhs, 1e-12)
+            .ok_or_else(|| self.err("singular pivot block of the interpolation".into()))?;
+        for (a, &q) in pivots.iter().enumerate() {
+            let mut row: Vec<(Col, f64)> =
+                (0..6).map(|j| (Col::Ref(self.ci, j), rhs[a][j])).collect();
+            for q2 in 0..ncol {
+                let v = rhs[a][6 + q2];
+                if !pivots.contains(&q2) && v != 0.0 {
+                    row.push((Col::Free(cols[q2]), v));
+                }
+            }
+            self.eliminate(cols[q], row);
+        }
+        Ok(())
+    }
+}
+
+/// Six pivot columns of the 6 × 3m RBE3 matrix `wm` by complete pivoting
+/// on its row-scaled copy, in pivot order; `None` when it is rank-deficient.
+fn pivot_columns(wm: &[Vec<f64>]) -> Option<Vec<usize>> {
+    let mut s: Vec<Vec<f64>> = wm
+        .iter()
+        .map(|row| {
+            let mx = row.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            row.iter().map(|v| v / mx.max(f64::MIN_POSITIVE)).collect()
+        })
+        .collect();
+    let mut used_row = [false; 6];
+    let mut pivots = Vec::with_capacity(6);
+    for _ in 0..6 {
+        let mut best = (0usize, 0usize, 0.0f64);
+        for (p, row) in s.iter().enumerate() {
+            if used_row[p] {
+                continue;
+            }
+            for (q, v) in row.iter().enumerate() {
+                if v.abs() > best.2 && !pivots.contains(&q) {
+                    best = (p, q, v.abs());
+                }
+            }
+        }
+        if !(best.2 > 1e-10) {
+            return None;
+        }
+        let (p, q, _) = best;
+        used_row[p] = true;
+        pivots.push(q);
+        let pr = s[p].clone();
+        for (r2, row) in s.iter_mut().enumerate() {
+            if r2 != p && !used_row[r2] {
+                let f = row[q] / pr[q];
+                row.iter_mut().zip(&pr).for_each(|(a, b)| *a -= f * b);
+            }
+        }
+    }
+    Some(pivots)
+}
+
+/// Check that `K`, `M` and `coords` fit the DOF map.
+fn check_sizes(k: &CscMatrix, m: &CscMatrix, dofs: &DofMap, coords: &[[f64; 3]]) -> Result<()> {
+    let n = dofs.n_free();
+    if k.nrows() != n || m.nrows() != n || k.ncols() != n || m.ncols() != n {
+        return Err(CmsError::Invalid(format!(
+            "K ({}×{}) and M ({}×{}) do not match the DOF map's {n} free DOFs",
+            k.nrows(),
+            k.ncols(),
+            m.nrows(),
+            m.ncols()
+        )));
+    }
+    if coords.len() != dofs.n_nodes() {
+        return Err(CmsError::Invalid(format!(
+            "{} node positions for a DOF map of {} nodes",
+            coords.len(),
+            dofs.n_nodes()
+        )));
+    }
+    Ok(())
+}
+
+/// Record `mpc` (index `ci`) as the owner of its nodes: an error for an
+/// empty constraint, a node outside the component or one already owned.
+fn claim_nodes(ci: usize, mpc: &Mpc, n_nodes: usize, owner: &mut [usize]) -> Result<()> {
+    let err = |message: String| CmsError::Constraint {
+        index: ci,
+        kind: mpc.kind(),
+        message,
+    };
+    if mpc.nodes().is_empty() {
+        return Err(err("no nodes".into()));
+    }
+    for &node in mpc.nodes() {
+        if node >= n_nodes {
+            return Err(err(format!(
+                "node {node} outside the component's {n_nodes} nodes"
+            )));
+        }
+        if owner[node] != usize::MAX {
+            return Err(err(format!(
+                "node {node} already belongs to constraint {}",
+                owner[node]
+            )));
+        }
+        owner[node] = ci;
+    }
+    Ok(())
+}
+
+/// `G` (`n × n_new`) from the eliminated DOFs and their rows, with the new
+/// index of each kept free DOF and the new indices of the reference DOFs of
+/// `n_mpcs` constraints.
+fn transformation(
+    eliminated: &[bool],
+    rows: &[Row],
+    n_mpcs: usize,
+) -> Result<(CscMatrix, Vec<usize>, Vec<[usize; 6]>)> {
+    let n = eliminated.len();
+    let mut new_of_free = vec![GONE; n];
+    let mut nn = 0usize;
+    for f in 0..n {
+        if !eliminated[f] {
+            new_of_free[f] = nn;
+            nn += 1;
+        }
+    }
+    let reference_dofs: Vec<[usize; 6]> = (0..n_mpcs)
+        .map(|c| std::array::from_fn(|j| nn + 6 * c + j))
+        .collect();
+    let n_new = nn + 6 * n_mpcs;
+    let mut t: Vec<(usize, usize, f64)> = Vec::with_capacity(n + rows.len() * 8);
+    for f in 0..n {
+        if new_of_free[f] != GONE {
+            t.push((f, new_of_free[f], 1.0));
+        }
+    }
+    for (f, row) in rows {
+        for (c, v) in row {
+            let col = match *c {
+                Col::Ref(ci, j) => reference_dofs[ci][j],
+                Col::Free(g) => new_of_free[g],
+            };
+            if col == GONE {
+                return Err(CmsError::Invalid(format!(
+                    "free DOF {f} depends on an eliminated DOF"
+                )));
+            }
+            t.push((*f, col, *v));
+        }
+    }
+    let g = CscMatrix::from_triplets(n, n_new, &t)
+        .map_err(CmsError::core("MPC transformation matrix"))?;
+    Ok((g, new_of_free, reference_dofs))
+}
+
 impl ConstrainedComponent {
     /// Apply `mpcs` to the component `(k, m)` assembled on the free DOFs of
     /// `dofs`, with node positions `coords` (m).
@@ -204,225 +482,25 @@ impl ConstrainedComponent {
         coords: &[[f64; 3]],
         mpcs: &[Mpc],
     ) -> Result<Self> {
-        let n = dofs.n_free();
-        if k.nrows() != n || m.nrows() != n || k.ncols() != n || m.ncols() != n {
-            return Err(CmsError::Invalid(format!(
-                "K ({}×{}) and M ({}×{}) do not match the DOF map's {n} free DOFs",
-                k.nrows(),
-                k.ncols(),
-                m.nrows(),
-                m.ncols()
-            )));
-        }
-        if coords.len() != dofs.n_nodes() {
-            return Err(CmsError::Invalid(format!(
-                "{} node positions for a DOF map of {} nodes",
-                coords.len(),
-                dofs.n_nodes()
-            )));
-        }
+        check_sizes(k, m, dofs, coords)?;
         let mut owner = vec![usize::MAX; dofs.n_nodes()];
-        let mut eliminated = vec![false; n];
-        // rows of G for eliminated DOFs: (free dof, [(col-kind, value)])
-        // col-kind: Ref(c, j) = reference DOF j of constraint c; Free(f) = original free DOF f
-        enum Col {
-            Ref(usize, usize),
-            Free(usize),
-        }
-        let mut rows: Vec<(usize, Vec<(Col, f64)>)> = Vec::new();
+        let mut eliminated = vec![false; dofs.n_free()];
+        let mut rows: Vec<Row> = Vec::new();
         for (ci, mpc) in mpcs.iter().enumerate() {
-            let err = |message: String| CmsError::Constraint {
-                index: ci,
+            claim_nodes(ci, mpc, dofs.n_nodes(), &mut owner)?;
+            let mut b = RowBuilder {
+                ci,
                 kind: mpc.kind(),
-                message,
-            };
-            if mpc.nodes().is_empty() {
-                return Err(err("no nodes".into()));
-            }
-            for &node in mpc.nodes() {
-                if node >= dofs.n_nodes() {
-                    return Err(err(format!(
-                        "node {node} outside the component's {} nodes",
-                        dofs.n_nodes()
-                    )));
-                }
-                if owner[node] != usize::MAX {
-                    return Err(err(format!(
-                        "node {node} already belongs to constraint {}",
-                        owner[node]
-                    )));
-                }
-                owner[node] = ci;
-            }
-            let free = |node: usize, d: usize| -> Result<usize> {
-                dofs.free_index(node * 6 + d).ok_or_else(|| {
-                    err(format!(
-                        "{} is fixed or tied",
-                        fe_core::NodeDof::of_global(node * 6 + d)
-                    ))
-                })
+                dofs,
+                eliminated: &mut eliminated,
+                rows: &mut rows,
             };
             match mpc {
-                Mpc::Rbe2(r) => {
-                    for &node in &r.nodes {
-                        let x = coords[node];
-                        let d = [
-                            x[0] - r.reference[0],
-                            x[1] - r.reference[1],
-                            x[2] - r.reference[2],
-                        ];
-                        let b = rigid_b(d);
-                        for t in 0..3 {
-                            let f = free(node, t)?;
-                            eliminated[f] = true;
-                            let row = (0..6)
-                                .filter(|&j| b[t][j] != 0.0)
-                                .map(|j| (Col::Ref(ci, j), b[t][j]))
-                                .collect();
-                            rows.push((f, row));
-                        }
-                        if r.rotations {
-                            for t in 3..6 {
-                                let f = free(node, t)?;
-                                eliminated[f] = true;
-                                rows.push((f, vec![(Col::Ref(ci, t), 1.0)]));
-                            }
-                        }
-                    }
-                }
-                Mpc::Rbe3(r) => {
-                    let w: Vec<f64> = match &r.weights {
-                        Some(w) => {
-                            if w.len() != r.nodes.len() {
-                                return Err(err(format!(
-                                    "{} weights for {} nodes",
-                                    w.len(),
-                                    r.nodes.len()
-                                )));
-                            }
-                            if let Some(v) = w.iter().find(|v| !(**v > 0.0) || !v.is_finite()) {
-                                return Err(err(format!("weight {v} is not positive")));
-                            }
-                            w.clone()
-                        }
-                        None => vec![1.0; r.nodes.len()],
-                    };
-                    let xs: Vec<[f64; 3]> = r.nodes.iter().map(|&i| coords[i]).collect();
-                    let wm = rbe3_weights(r.reference, &xs, &w).map_err(err)?;
-                    let mut cols = Vec::with_capacity(3 * r.nodes.len());
-                    for &node in &r.nodes {
-                        for t in 0..3 {
-                            cols.push(free(node, t)?);
-                        }
-                    }
-                    // complete pivoting on the row-scaled W
-                    let mut s: Vec<Vec<f64>> = wm
-                        .iter()
-                        .map(|row| {
-                            let mx = row.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                            row.iter().map(|v| v / mx.max(f64::MIN_POSITIVE)).collect()
-                        })
-                        .collect();
-                    let mut used_row = [false; 6];
-                    let mut pivots = Vec::with_capacity(6);
-                    for _ in 0..6 {
-                        let mut best = (0usize, 0usize, 0.0f64);
-                        for (p, row) in s.iter().enumerate() {
-                            if used_row[p] {
-                                continue;
-                            }
-                            for (q, v) in row.iter().enumerate() {
-                                if v.abs() > best.2 && !pivots.contains(&q) {
-                                    best = (p, q, v.abs());
-                                }
-                            }
-                        }
-                        if !(best.2 > 1e-10) {
-                            return Err(err(
-                                "rank-deficient interpolation (collinear nodes?)".into()
-                            ));
-                        }
-                        let (p, q, _) = best;
-                        used_row[p] = true;
-                        pivots.push(q);
-                        let pr = s[p].clone();
-                        for (r2, row) in s.iter_mut().enumerate() {
-                            if r2 != p && !used_row[r2] {
-                                let f = row[q] / pr[q];
-                                row.iter_mut().zip(&pr).for_each(|(a, b)| *a -= f * b);
-                            }
-                        }
-                    }
-                    // u_a = W_a⁻¹ (u_r − W_c u_c)
-                    let wa: Vec<Vec<f64>> = wm
-                        .iter()
-                        .map(|row| pivots.iter().map(|&q| row[q]).collect())
-                        .collect();
-                    let ncol = cols.len();
-                    let mut rhs: Vec<Vec<f64>> = (0..6)
-                        .map(|p| {
-                            let mut v = vec![0.0; 6 + ncol];
-                            v[p] = 1.0;
-                            for q in 0..ncol {
-                                if !pivots.contains(&q) {
-                                    v[6 + q] = -wm[p][q];
-                                }
-                            }
-                            v
-                        })
-                        .collect();
-                    rhs = solve_dense(wa, rhs, 1e-12)
-                        .ok_or_else(|| err("singular pivot block of the interpolation".into()))?;
-                    for (a, &q) in pivots.iter().enumerate() {
-                        let f = cols[q];
-                        eliminated[f] = true;
-                        let mut row: Vec<(Col, f64)> =
-                            (0..6).map(|j| (Col::Ref(ci, j), rhs[a][j])).collect();
-                        for q2 in 0..ncol {
-                            let v = rhs[a][6 + q2];
-                            if !pivots.contains(&q2) && v != 0.0 {
-                                row.push((Col::Free(cols[q2]), v));
-                            }
-                        }
-                        rows.push((f, row));
-                    }
-                }
+                Mpc::Rbe2(r) => b.rbe2(r, coords)?,
+                Mpc::Rbe3(r) => b.rbe3(r, coords)?,
             }
         }
-        let mut new_of_free = vec![GONE; n];
-        let mut nn = 0usize;
-        for f in 0..n {
-            if !eliminated[f] {
-                new_of_free[f] = nn;
-                nn += 1;
-            }
-        }
-        let reference_dofs: Vec<[usize; 6]> = (0..mpcs.len())
-            .map(|c| std::array::from_fn(|j| nn + 6 * c + j))
-            .collect();
-        let n_new = nn + 6 * mpcs.len();
-        let mut t: Vec<(usize, usize, f64)> = Vec::with_capacity(n + rows.len() * 8);
-        for f in 0..n {
-            if new_of_free[f] != GONE {
-                t.push((f, new_of_free[f], 1.0));
-            }
-        }
-        for (f, row) in &rows {
-            for (c, v) in row {
-                let col = match *c {
-                    Col::Ref(ci, j) => reference_dofs[ci][j],
-                    Col::Free(g) => new_of_free[g],
-                };
-                if col == GONE {
-                    return Err(CmsError::Invalid(format!(
-                        "free DOF {f} depends on an eliminated DOF"
-                    )));
-                }
-                t.push((*f, col, *v));
-            }
-        }
-        let g = CscMatrix::from_triplets(n, n_new, &t)
-            .map_err(CmsError::core("MPC transformation matrix"))?;
+        let (g, new_of_free, reference_dofs) = transformation(&eliminated, &rows, mpcs.len())?;
         let kt = congruence(k, &g)?;
         let mt = congruence(m, &g)?;
         Ok(ConstrainedComponent {

@@ -7,31 +7,17 @@
 //! * `refgen [--filter S]`: rerun CalculiX (`ccx`) on every
 //!   `validation/cases/*/ccx/*.inp` and rewrite `ccx_frequencies.toml`
 //!   beside it; skips cleanly when `ccx` is not installed.
-//! * `check-deps`: fail when a leaf crate depends on another leaf crate.
-use std::collections::BTreeMap;
+//! * `check-deps`: fail when a leaf crate depends on another leaf crate, or
+//!   a crate other than xtask on `flexdrive-validation` (dev-dependencies of
+//!   tests excepted).
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
-use fe_core::test_support::cases;
+use validation::{CaseContext, case, error_chain};
 
 mod report;
 use report::fmt_num;
-
-type Runner = fn(&str, &Path) -> Option<Result<BTreeMap<String, f64>, String>>;
-
-/// Validation runners of every crate, by runner-name prefix.
-const RUNNERS: &[(&str, Runner)] = &[
-    ("fe-beam", fe_beam::validation::run),
-    ("fe-io", fe_io::validation::run),
-    ("fe-shell", fe_shell::validation::run),
-    ("gear-mesh", gear_mesh::validation::run),
-    ("newmark", newmark::validation::run),
-    ("wind-loads", wind_loads::validation::run),
-    ("platform", platform::validation::run),
-    ("drivetrain", drivetrain::validation::run),
-    ("cms", cms::validation::run),
-];
 
 /// Crates that only the composition root (and xtask) may combine.
 const LEAF_CRATES: &[&str] = &[
@@ -46,6 +32,10 @@ const LEAF_CRATES: &[&str] = &[
     "fatigue",
 ];
 
+/// The crate of the validation suite: not a leaf, it combines every crate
+/// for `cargo xtask validate`, and only xtask depends on it.
+const VALIDATION_CRATE: &str = "flexdrive-validation";
+
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
@@ -57,7 +47,6 @@ fn plot_dir() -> PathBuf {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    drivetrain::validation::set_plot_dir(plot_dir());
     let res = match args.first().map(String::as_str) {
         Some("validate") => validate(&args[1..]),
         Some("refgen") => refgen(&args[1..]),
@@ -88,19 +77,7 @@ fn flag(args: &[String], name: &str) -> Option<String> {
 
 fn case_dirs(filter: Option<&str>) -> Result<Vec<PathBuf>> {
     let root = workspace_root().join("validation/cases");
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
-        .with_context(|| format!("reading {}", root.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("case.toml").exists())
-        .filter(|p| {
-            filter.is_none_or(|f| {
-                p.file_name()
-                    .is_some_and(|n| n.to_string_lossy().contains(f))
-            })
-        })
-        .collect();
-    dirs.sort();
-    Ok(dirs)
+    case::case_dirs(&root, filter).map_err(|e| anyhow::anyhow!(error_chain(&e)))
 }
 
 fn validate(args: &[String]) -> Result<bool> {
@@ -114,25 +91,18 @@ fn validate(args: &[String]) -> Result<bool> {
     }
     let mut rows: Vec<[String; 7]> = Vec::new();
     let mut failures = 0usize;
-    let mut all_values: std::collections::BTreeMap<
-        String,
-        std::collections::BTreeMap<String, f64>,
-    > = std::collections::BTreeMap::new();
-    let mut all_outcomes: Vec<cases::Outcome> = Vec::new();
+    let mut all_values: report::Values = report::Values::new();
+    let mut all_outcomes: Vec<case::Outcome> = Vec::new();
     let mut md = String::new();
     for dir in &dirs {
         let name = dir
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let case = cases::load(dir).map_err(anyhow::Error::msg)?;
-        let prefix = case.runner.split('/').next().unwrap_or("");
-        let runner = RUNNERS.iter().find(|(p, _)| *p == prefix).map(|(_, r)| *r);
+        let case = case::load(dir).map_err(|e| anyhow::anyhow!(error_chain(&e)))?;
+        let ctx = CaseContext::new(dir, case.runner.as_str()).with_plot_dir(plot_dir());
         let t0 = std::time::Instant::now();
-        let result = match runner.and_then(|r| r(&case.runner, dir)) {
-            Some(r) => r,
-            None => Err(format!("no runner named {}", case.runner)),
-        };
+        let result = validation::run(&ctx).map_err(|e| error_chain(&e));
         let secs = t0.elapsed().as_secs_f64();
         md.push_str(&format!(
             "## {name}: {}\n\nrunner `{}`, {secs:.2} s\n\n",
@@ -156,7 +126,7 @@ fn validate(args: &[String]) -> Result<bool> {
             Ok(values) => {
                 all_values.insert(name.clone(), values.clone());
                 md.push_str("| quantity | computed | reference | error | tolerance | pass | kind | source |\n|---|---|---|---|---|---|---|---|\n");
-                for o in cases::evaluate(&case, &values) {
+                for o in case::evaluate(&case, &values) {
                     let classified = o.check.kind.is_some();
                     if !o.pass || !classified {
                         failures += 1;
@@ -255,7 +225,7 @@ fn validate(args: &[String]) -> Result<bool> {
 /// comparison, the audit answers (validation/audit.md) and the per-case
 /// tables `cases_md`.
 fn report_text(
-    outcomes: &[cases::Outcome],
+    outcomes: &[case::Outcome],
     values: &report::Values,
     plots: &Path,
     failures: usize,
@@ -419,6 +389,13 @@ fn check_deps() -> Result<bool> {
             }
             if dn == "xtask" {
                 println!("check-deps: {name} depends on xtask");
+                ok = false;
+            }
+            // the validation suite is xtask's; other crates may use it in tests only
+            if dn == VALIDATION_CRATE && name != "xtask" && kind != "dev" {
+                println!(
+                    "check-deps: {name} depends on {VALIDATION_CRATE} ({kind}); only xtask may (tests: dev-dependency)"
+                );
                 ok = false;
             }
         }

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use fe_core::test_support::cases::{CheckKind, Outcome};
+use validation::case::{CheckKind, Outcome};
 
 /// Computed quantities of every case that ran: case → quantity → value.
 pub type Values = BTreeMap<String, BTreeMap<String, f64>>;
@@ -669,7 +669,7 @@ gear4 = [5.34e-13, 0.3, 1.48e-13, 1.07e-6, 1.90e-12, 1.40e-5]
 
     #[test]
     fn unclassified_checks_are_counted_as_failures() {
-        use fe_core::test_support::cases::Check;
+        use validation::case::Check;
         let o = |kind, pass| Outcome {
             check: Check {
                 quantity: "q".into(),

@@ -68,7 +68,6 @@ pub mod mpc;
 pub mod sparse_ops;
 pub mod synthetic;
 pub mod system;
-pub mod validation;
 pub mod verify;
 
 pub use craig_bampton::{CbOptions, CraigBampton, ModeSelection, ReductionStats};

@@ -23,11 +23,6 @@ pub mod output;
 pub mod simulate;
 pub mod studies;
 pub mod topology;
-pub mod validation;
-pub mod validation_builtin;
-pub mod validation_cms;
-pub mod validation_paper;
-pub mod validation_studies;
 
 pub use error::DrivetrainError;
 pub use fe_model::FeModel;

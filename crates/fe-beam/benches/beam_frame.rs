@@ -4,7 +4,7 @@ use fe_core::modal::{ModalOptions, solve_modes};
 use fe_core::{Assembler, Element, MatrixKind};
 
 fn bench(c: &mut Criterion) {
-    let (dofs, beams) = fe_beam::validation::frame(30, 10).expect("frame"); // 30·30·10 free nodes = 54,000 DOFs
+    let (dofs, beams) = fe_beam::problems::frame(30, 10).expect("frame"); // 30·30·10 free nodes = 54,000 DOFs
     let elems: Vec<&dyn Element> = beams.iter().map(|b| b as &dyn Element).collect();
     let mut g = c.benchmark_group("beam_frame_54k_dofs");
     g.sample_size(10);

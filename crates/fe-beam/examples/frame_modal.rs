@@ -14,7 +14,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let levels = args.get(1).copied().unwrap_or(10);
     let modes = args.get(2).copied().unwrap_or(20);
     let t0 = Instant::now();
-    let (dofs, beams) = fe_beam::validation::frame(n, levels)?;
+    let (dofs, beams) = fe_beam::problems::frame(n, levels)?;
     let elems: Vec<&dyn Element> = beams.iter().map(|b| b as &dyn Element).collect();
     let asm = Assembler::new(&dofs, &elems)?;
     let t1 = Instant::now();

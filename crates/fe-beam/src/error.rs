@@ -33,4 +33,7 @@ pub enum BeamError {
         /// What is wrong.
         message: String,
     },
+    /// An error of fe-core (DOF map, assembly, eigensolver).
+    #[error(transparent)]
+    Core(#[from] fe_core::CoreError),
 }

@@ -29,8 +29,8 @@ mod beam;
 mod error;
 mod lumped;
 mod mesh;
+pub mod problems;
 mod section;
-pub mod validation;
 
 pub use beam::{BeamMaterial, TimoshenkoBeam};
 pub use error::BeamError;

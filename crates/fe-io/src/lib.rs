@@ -50,7 +50,6 @@ mod check;
 mod error;
 mod msh;
 mod reader;
-pub mod validation;
 mod vtu;
 mod writer;
 

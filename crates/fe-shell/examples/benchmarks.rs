@@ -1,7 +1,7 @@
 //! Print the classic shell benchmarks (convergence tables).
 //! `cargo run --release -p fe-shell --example benchmarks`
 fn main() {
-    use fe_shell::validation as v;
+    use fe_shell::problems as v;
     let t = std::time::Instant::now();
     println!("{:?}", v::scordelis_lo(&[4, 8, 16]));
     println!("{:?}", v::pinched_cylinder(&[8, 16, 32]));

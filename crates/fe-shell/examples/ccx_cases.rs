@@ -4,8 +4,8 @@
 //!
 //! `cargo run --release -p fe-shell --example ccx_cases -- --run`
 //!
-//! The meshes come from `fe_shell::validation::ccx_model`, the same function
-//! the validation runner uses, so both codes solve identical meshes.
+//! The meshes come from `fe_shell::problems::ccx_model`, the same function
+//! the validation runner `fe-shell/ccx` uses, so both codes solve identical meshes.
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "clamped-annulus",
         "holed-annulus",
     ] {
-        let (mesh, fixed, modes) = fe_shell::validation::ccx_model(name)?;
+        let (mesh, fixed, modes) = fe_shell::problems::ccx_model(name)?;
         let dir = root.join(format!("fe-shell-ccx-{name}")).join("ccx");
         std::fs::create_dir_all(&dir)?;
         let deck = fe_shell::ccx::write_inp(&mesh, &fixed, modes);

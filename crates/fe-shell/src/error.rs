@@ -94,7 +94,8 @@ pub enum ShellError {
     /// An error from fe-core (assembly, solver).
     #[error(transparent)]
     Core(#[from] fe_core::CoreError),
-    /// A validation case could not be read or run.
+    /// A reference problem ([`crate::problems`]) or a CalculiX result could
+    /// not be set up or read.
     #[error("validation: {0}")]
     Validation(String),
 }

@@ -18,7 +18,9 @@
 //! * [`model`]: constraints from node sets, parallel element matrices,
 //!   assembly and modal analysis with timings.
 //! * [`ccx`]: the minimal CalculiX deck writer and `.dat` parser of the
-//!   cross-checks; [`validation`]: the `fe-shell/*` validation runners.
+//!   cross-checks; [`problems`]: the literature benchmarks (Scordelis–Lo,
+//!   pinched cylinder and hemisphere, twisted beam, Leissa plate) and the
+//!   CalculiX cross-check models.
 //!
 //! Non-goals: nonlinearity, composites, stress recovery, rigid links (the
 //! model builder's job).
@@ -45,8 +47,8 @@ pub mod error;
 pub mod from_mesh;
 pub mod generators;
 pub mod model;
+pub mod problems;
 pub mod shape;
-pub mod validation;
 
 pub use element::{Formulation, ShellElement, ShellMaterial, ShellOptions, Thickness};
 pub use error::{Result, ShellError};

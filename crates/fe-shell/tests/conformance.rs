@@ -413,7 +413,7 @@ fn free_carrier_has_six_rigid_modes() {
 
 #[test]
 fn drilling_stiffness_does_not_change_physical_modes() {
-    let (mesh, fixed, _) = fe_shell::validation::ccx_model("clamped-rim").unwrap();
+    let (mesh, fixed, _) = fe_shell::problems::ccx_model("clamped-rim").unwrap();
     let f = |alpha: f64| {
         let o = ShellOptions {
             drill_factor: alpha,
@@ -619,7 +619,7 @@ fn per_node_thickness() {
 #[test]
 fn committed_ccx_decks_equal_todays_generator() {
     // every fe-shell-ccx case's ccx/model.inp is byte-equal to the deck that
-    // fe_shell::ccx::write_inp writes today from fe_shell::validation::ccx_model,
+    // fe_shell::ccx::write_inp writes today from fe_shell::problems::ccx_model,
     // so the stored CalculiX frequencies belong to the mesh the runner solves
     let root = std::path::PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -635,7 +635,7 @@ fn committed_ccx_decks_equal_todays_generator() {
         else {
             continue;
         };
-        let (mesh, fixed, modes) = fe_shell::validation::ccx_model(name).unwrap();
+        let (mesh, fixed, modes) = fe_shell::problems::ccx_model(name).unwrap();
         let deck = fe_shell::ccx::write_inp(&mesh, &fixed, modes);
         let stored = std::fs::read_to_string(dir.join("ccx/model.inp"))
             .unwrap_or_else(|e| panic!("{name}: ccx/model.inp: {e}"));
@@ -668,7 +668,14 @@ fn ccx_parser_reads_the_stored_reference_tables() {
         let dat = std::fs::read_to_string(dir.join("ccx/model.dat"))
             .unwrap_or_else(|e| panic!("{name}: ccx/model.dat: {e}"));
         let parsed = fe_shell::ccx::parse_dat_frequencies(&dat).unwrap();
-        let stored = fe_shell::validation::read_ccx_frequencies(&dir).unwrap();
+        let text = std::fs::read_to_string(dir.join("ccx_frequencies.toml")).unwrap();
+        let table: toml::Table = toml::from_str(&text).unwrap();
+        let stored: Vec<f64> = table["frequencies_hz"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect();
         assert_eq!(parsed.len(), stored.len(), "{name}");
         for (a, b) in parsed.iter().zip(&stored) {
             assert!(

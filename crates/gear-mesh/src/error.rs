@@ -79,14 +79,6 @@ pub enum GearError {
         /// Actual length.
         got: usize,
     },
-    /// A validation case could not be read or evaluated.
-    #[error("validation case {case}: {reason}")]
-    Validation {
-        /// Case directory or file.
-        case: String,
-        /// What failed.
-        reason: String,
-    },
 }
 
 /// Result alias of this crate.

@@ -32,7 +32,6 @@
 //!   `planetary_lumped`);
 //! * [`paper`]: the paper's 1.5 MW gearbox as a built-in sample (built with
 //!   the stage builders);
-//! * [`validation`]: runners for `cargo xtask validate`.
 //!
 //! ## Non-goals
 //! Tooth-contact analysis (loaded TE, micro-geometry), load distribution
@@ -89,7 +88,6 @@ pub mod phasing;
 pub mod stage;
 pub mod stiffness;
 pub mod train;
-pub mod validation;
 
 pub use alpha::{
     Flank, HelixProjection, LumpedMesh, MeshKind, MeshLayout, MeshVector, mesh_vector,

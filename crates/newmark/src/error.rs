@@ -70,14 +70,6 @@ pub enum NewmarkError {
     /// An error from fe-core (factorizations, dimensions, ...).
     #[error(transparent)]
     Core(#[from] CoreError),
-    /// A validation case could not be read or run.
-    #[error("validation case {case}: {message}")]
-    Validation {
-        /// Case directory or runner.
-        case: String,
-        /// What went wrong.
-        message: String,
-    },
 }
 
 /// Result alias of this crate.

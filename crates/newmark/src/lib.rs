@@ -69,7 +69,6 @@ pub mod modal;
 pub mod scheme;
 pub mod sparse;
 mod util;
-pub mod validation;
 
 pub use damping::{Rayleigh, modal_damping_matrix};
 pub use dense::{DenseStiffnessFn, DenseSystem, SolveStats};

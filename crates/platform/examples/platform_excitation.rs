@@ -10,8 +10,7 @@ use std::path::PathBuf;
 
 use fe_core::output::write_csv;
 use fe_core::plot::LinePlot;
-use platform::validation::paper_motions;
-use platform::{BaseExcitation, PlatformDof, PlatformMotion, RelativeWind};
+use platform::{BaseExcitation, PlatformDof, PlatformMotion, RelativeWind, paper_motions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir: PathBuf = std::env::args()
@@ -27,7 +26,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hub = tables["table3_turbine"]["hub_height_m"]
         .as_float()
         .ok_or("hub_height_m")?;
-    let (pitch, surge, heave) = paper_motions(&tables)?;
+    let (pitch, surge, heave) = paper_motions(|motion, key| {
+        let v = tables.get("platform_motions")?.get(motion)?.get(key)?;
+        v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+    })?;
     let t: Vec<f64> = (0..=2500).map(|i| i as f64 * 0.02).collect();
     let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
     for (name, h) in [("pitch", pitch), ("surge", surge), ("heave", heave)] {

@@ -57,11 +57,10 @@ pub mod motion;
 pub mod openfast;
 pub mod relative_wind;
 pub mod spline;
-pub mod validation;
 
 pub use base::{BaseExcitation, Gravity, rigid_influence_row};
 pub use error::{PlatformError, Result};
-pub use motion::{Harmonic, MotionSeries, MotionState, PlatformDof, PlatformMotion};
+pub use motion::{Harmonic, MotionSeries, MotionState, PlatformDof, PlatformMotion, paper_motions};
 pub use openfast::{
     ChannelScale, ChannelSeries, FileId, OpenFastOutput, OutbEncoding, OutputFormat,
 };

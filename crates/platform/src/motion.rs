@@ -126,6 +126,32 @@ pub struct Harmonic {
     pub phase_rad: f64,
 }
 
+/// The paper's harmonic platform motions (Li et al. 2019 §3.2.3) from the
+/// numbers of a `[platform_motions]` table (as in
+/// `validation/reference/paper_tables.toml`): `value(motion, key)` is the
+/// number `key` of the sub-table `motion`, for `"pitch"` the keys
+/// `amplitude_deg` (°) and `frequency_hz` (Hz), for `"surge"` and `"heave"`
+/// `amplitude_m` (m) and `frequency_hz` (Hz). Returns `(pitch, surge,
+/// heave)`; [`PlatformError::Inconsistent`] names a missing number.
+pub fn paper_motions(
+    value: impl Fn(&str, &str) -> Option<f64>,
+) -> Result<(Harmonic, Harmonic, Harmonic)> {
+    let get = |motion: &str, key: &str| {
+        value(motion, key).ok_or_else(|| PlatformError::Inconsistent {
+            source_name: "[platform_motions]".into(),
+            message: format!("no number {motion}.{key}"),
+        })
+    };
+    Ok((
+        Harmonic::pitch_deg(
+            get("pitch", "amplitude_deg")?,
+            get("pitch", "frequency_hz")?,
+        ),
+        Harmonic::surge(get("surge", "amplitude_m")?, get("surge", "frequency_hz")?),
+        Harmonic::heave(get("heave", "amplitude_m")?, get("heave", "frequency_hz")?),
+    ))
+}
+
 impl Harmonic {
     /// Pitch of amplitude `amplitude_deg` (deg) at `frequency_hz` (Hz).
     pub fn pitch_deg(amplitude_deg: f64, frequency_hz: f64) -> Self {

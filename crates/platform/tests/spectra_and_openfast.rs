@@ -7,8 +7,9 @@ use std::f64::consts::PI;
 
 use fe_core::test_support::spectra::{hann_power, stray_ratio};
 use fe_core::{CscMatrix, DofMap, Excitation, ExcitationContext};
-use platform::validation::paper_motions;
-use platform::{BaseExcitation, OpenFastOutput, PlatformDof, PlatformMotion, RelativeWind};
+use platform::{
+    BaseExcitation, OpenFastOutput, PlatformDof, PlatformMotion, RelativeWind, paper_motions,
+};
 
 fn paper_tables() -> toml::Table {
     let text = std::fs::read_to_string(concat!(
@@ -17,6 +18,12 @@ fn paper_tables() -> toml::Table {
     ))
     .unwrap();
     toml::from_str(&text).unwrap()
+}
+
+/// The number `key` of the sub-table `motion` of `[platform_motions]`.
+fn motion_number(tables: &toml::Table, motion: &str, key: &str) -> Option<f64> {
+    let v = tables.get("platform_motions")?.get(motion)?.get(key)?;
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
 /// Three lumped nodes along the shaft (z), 80 m above the reference point,
@@ -52,7 +59,7 @@ fn sample(
 
 #[test]
 fn heave_base_excitation_holds_only_its_frequency() {
-    let (_, _, heave) = paper_motions(&paper_tables()).unwrap();
+    let (_, _, heave) = paper_motions(|m, k| motion_number(&paper_tables(), m, k)).unwrap();
     let (m, map, pos) = three_nodes();
     let b = BaseExcitation::new(
         &m,
@@ -84,7 +91,7 @@ fn heave_base_excitation_holds_only_its_frequency() {
 
 #[test]
 fn pitch_base_excitation_linear_is_single_line_centripetal_adds_2f() {
-    let (pitch, _, _) = paper_motions(&paper_tables()).unwrap();
+    let (pitch, _, _) = paper_motions(|m, k| motion_number(&paper_tables(), m, k)).unwrap();
     let (m, map, pos) = three_nodes();
     let motion = PlatformMotion::harmonic(pitch);
     let lin = BaseExcitation::new(&m, &map, &pos, [0.0, -80.0, 0.0], motion.clone()).unwrap();
@@ -107,7 +114,7 @@ fn pitch_base_excitation_linear_is_single_line_centripetal_adds_2f() {
 #[test]
 fn relative_wind_is_eq18() {
     let t = paper_tables();
-    let (pitch, surge, _) = paper_motions(&t).unwrap();
+    let (pitch, surge, _) = paper_motions(|m, k| motion_number(&t, m, k)).unwrap();
     let h = t["table3_turbine"].as_table().unwrap()["hub_height_m"]
         .as_float()
         .unwrap();
@@ -151,7 +158,7 @@ fn openfast_sample_drives_the_model() {
 
 #[test]
 fn base_excitation_composes_with_other_sources() {
-    let (_, _, heave) = paper_motions(&paper_tables()).unwrap();
+    let (_, _, heave) = paper_motions(|m, k| motion_number(&paper_tables(), m, k)).unwrap();
     let (m, map, pos) = three_nodes();
     let b = BaseExcitation::new(
         &m,

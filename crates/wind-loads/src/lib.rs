@@ -60,7 +60,6 @@ pub mod series;
 pub mod torque;
 pub mod turbine;
 pub mod turbulence;
-pub mod validation;
 
 pub use azimuth::AzimuthTable;
 pub use error::{Result, WindError};

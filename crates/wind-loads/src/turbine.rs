@@ -171,19 +171,20 @@ impl Turbine {
         }
     }
 
-    /// The Table 3 turbine with every Table 3 value read from a
-    /// `[table3_turbine]` TOML table (keys as in
-    /// `validation/reference/paper_tables.toml`); ρ and the power model as in
-    /// [`Turbine::paper_1p5mw`].
-    pub fn from_table3(table: &toml::Table) -> Result<Self> {
+    /// The Table 3 turbine with every Table 3 value given by `value(key)`,
+    /// the number under `key` of a `[table3_turbine]` table (keys as in
+    /// `validation/reference/paper_tables.toml`: `blades`, `blade_radius_m`
+    /// (m), `hub_height_m` (m), `tower_radius_m` (m), `overhang_m` (m),
+    /// `wind_shear_exponent` (-), `rated_rotor_speed_rpm` (rpm),
+    /// `rated_wind_speed_m_s`, `cut_in_m_s`, `cut_out_m_s` (m/s),
+    /// `rated_power_w` (W)); ρ and the power model as in
+    /// [`Turbine::paper_1p5mw`]. [`WindError::Table`] names a key without a
+    /// number.
+    pub fn from_table3(value: impl Fn(&str) -> Option<f64>) -> Result<Self> {
         let get = |key: &str| -> Result<f64> {
-            match table.get(key) {
-                Some(toml::Value::Float(x)) => Ok(*x),
-                Some(toml::Value::Integer(i)) => Ok(*i as f64),
-                _ => Err(WindError::Table(format!(
-                    "[table3_turbine] has no numeric key {key:?}"
-                ))),
-            }
+            value(key).ok_or_else(|| {
+                WindError::Table(format!("[table3_turbine] has no numeric key {key:?}"))
+            })
         };
         let blades = get("blades")?;
         if !(blades >= 1.0 && blades.fract() == 0.0 && blades < 100.0) {

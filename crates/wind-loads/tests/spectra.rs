@@ -15,6 +15,12 @@ use wind_loads::{
     TurbulenceParams,
 };
 
+/// The number `key` of the `[table3_turbine]` table.
+fn table3_number(tables: &toml::Table, key: &str) -> Option<f64> {
+    let v = tables.get("table3_turbine")?.get(key)?;
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
 /// Table 3 turbine read from validation/reference/paper_tables.toml.
 fn paper() -> (Turbine, toml::Table) {
     let text = std::fs::read_to_string(concat!(
@@ -23,7 +29,7 @@ fn paper() -> (Turbine, toml::Table) {
     ))
     .unwrap();
     let tables: toml::Table = toml::from_str(&text).unwrap();
-    let t = Turbine::from_table3(tables["table3_turbine"].as_table().unwrap()).unwrap();
+    let t = Turbine::from_table3(|k| table3_number(&tables, k)).unwrap();
     (t, tables)
 }
 
@@ -228,4 +234,10 @@ fn same_seed_bit_identical_across_threads() {
     for h in handles {
         assert_eq!(h.join().unwrap(), reference);
     }
+}
+
+#[test]
+fn turbine_read_from_paper_tables_equals_builtin_sample() {
+    let (t, _) = paper();
+    assert_eq!(t, Turbine::paper_1p5mw());
 }

@@ -1,4 +1,4 @@
-//! Validation runners `cms/…` (see `validation/cases/cms-*`).
+//! Runners `cms/…` (see `validation/cases/cms-*`).
 //!
 //! * `cms/lattice-clamped`: a 3-D frame lattice clamped at its bottom
 //!   layer, interface = its top layer; full-versus-reduced frequencies for a
@@ -6,14 +6,12 @@
 //! * `cms/rbe3-link`: an RBE3 link on a lattice face — statically
 //!   equivalent load distribution, rigid-body transmission, and the
 //!   Craig–Bampton reduction of the linked component onto the reference node.
-use std::collections::BTreeMap;
-use std::path::Path;
+use cms::mpc::{ConstrainedComponent, Mpc, Rbe3, rbe3_weights};
+use cms::synthetic::{FrameProps, Lattice};
+use cms::verify::{Study, convergence_study};
+use fe_core::{CscMatrix, DofMap};
 
-use fe_core::DofMap;
-
-use crate::mpc::{ConstrainedComponent, Mpc, Rbe3};
-use crate::synthetic::{FrameProps, Lattice};
-use crate::verify::convergence_study;
+use crate::{CaseContext, ErrorKind, Quantities};
 
 #[derive(Debug, serde::Deserialize)]
 struct LatticeModel {
@@ -29,34 +27,12 @@ struct LatticeModel {
     n_freq: usize,
 }
 
-#[derive(Debug, serde::Deserialize)]
-struct CaseFile {
-    model: LatticeModel,
-}
-
-fn read_model(dir: &Path) -> Result<LatticeModel, String> {
-    let p = dir.join("case.toml");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let c: CaseFile =
-        toml::from_str(&text).map_err(|e| format!("{}: [model]: {e}", p.display()))?;
-    Ok(c.model)
-}
-
-/// Run a `cms/…` case; `None` for other runners.
-pub fn run(runner: &str, dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
-    match runner {
-        "cms/lattice-clamped" => Some(lattice_clamped(dir)),
-        "cms/rbe3-link" => Some(rbe3_link(dir)),
-        _ => None,
-    }
-}
-
 /// Put the convergence study's numbers into the result map.
-pub fn study_quantities(
-    s: &crate::verify::Study,
+pub(crate) fn study_quantities(
+    s: &Study,
     documented: usize,
-    out: &mut BTreeMap<String, f64>,
-) -> Result<(), String> {
+    out: &mut Quantities,
+) -> Result<(), ErrorKind> {
     out.insert(
         "monotone_from_above".into(),
         f64::from(u8::from(s.monotone_from_above)),
@@ -66,7 +42,11 @@ pub fn study_quantities(
         .reduced
         .iter()
         .find(|r| r.0 == documented)
-        .ok_or_else(|| format!("documented mode count {documented} not in the study"))?;
+        .ok_or_else(|| {
+            ErrorKind::input(format!(
+                "documented mode count {documented} not in the study"
+            ))
+        })?;
     out.insert("max_rel_freq_error_documented".into(), doc.2);
     // how many frequencies the error above covers (a short or empty list
     // would make it vacuous; the cases check this count)
@@ -89,39 +69,40 @@ pub fn study_quantities(
     Ok(())
 }
 
-fn lattice_clamped(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let p = read_model(dir)?;
-    let lat = Lattice::new(p.n, p.h, &FrameProps::default()).map_err(|e| e.to_string())?;
+/// The case's lattice (`[model]`) clamped at its bottom layer: the model,
+/// the lattice, its DOF map and `K`, `M`.
+fn clamped_lattice(
+    ctx: &CaseContext,
+) -> Result<(LatticeModel, Lattice, DofMap, CscMatrix, CscMatrix), ErrorKind> {
+    let p: LatticeModel = ctx.section("model")?;
+    let lat = Lattice::new(p.n, p.h, &FrameProps::default())?;
     let mut dofs = DofMap::new(lat.coords.len());
     for node in lat.layer(0) {
-        dofs.fix_node(node).map_err(|e| e.to_string())?;
+        dofs.fix_node(node)?;
     }
     dofs.renumber();
-    let (k, m) = lat.assemble(&dofs).map_err(|e| e.to_string())?;
+    let (k, m) = lat.assemble(&dofs)?;
+    Ok((p, lat, dofs, k, m))
+}
+
+pub(crate) fn lattice_clamped(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let (p, lat, dofs, k, m) = clamped_lattice(ctx)?;
     let mut boundary = Vec::new();
     for node in lat.layer(p.n[2] - 1) {
         for d in 0..6 {
             boundary.extend(dofs.free_index(node * 6 + d));
         }
     }
-    let s = convergence_study(&k, &m, &boundary, &[], &p.mode_counts, p.n_freq, 1e-8)
-        .map_err(|e| e.to_string())?;
-    let mut out = BTreeMap::new();
+    let s = convergence_study(&k, &m, &boundary, &[], &p.mode_counts, p.n_freq, 1e-8)?;
+    let mut out = Quantities::new();
     study_quantities(&s, p.documented_modes, &mut out)?;
     out.insert("n_full".into(), k.nrows() as f64);
     out.insert("n_reduced".into(), s.n_reduced as f64);
     Ok(out)
 }
 
-fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let p = read_model(dir)?;
-    let lat = Lattice::new(p.n, p.h, &FrameProps::default()).map_err(|e| e.to_string())?;
-    let mut dofs = DofMap::new(lat.coords.len());
-    for node in lat.layer(0) {
-        dofs.fix_node(node).map_err(|e| e.to_string())?;
-    }
-    dofs.renumber();
-    let (k, m) = lat.assemble(&dofs).map_err(|e| e.to_string())?;
+pub(crate) fn rbe3_link(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let (p, lat, dofs, k, m) = clamped_lattice(ctx)?;
     let top = lat.layer(p.n[2] - 1);
     let zt = (p.n[2] - 1) as f64 * p.h;
     // reference point above the face centre, off-centre in x
@@ -135,14 +116,15 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         nodes: top.clone(),
         weights: None,
     };
-    let cc = ConstrainedComponent::new(&k, &m, &dofs, &lat.coords, &[Mpc::Rbe3(link.clone())])
-        .map_err(|e| e.to_string())?;
-    let rd = cc.reference_dofs(0).ok_or("no reference DOFs")?;
-    let mut out = BTreeMap::new();
+    let cc = ConstrainedComponent::new(&k, &m, &dofs, &lat.coords, &[Mpc::Rbe3(link.clone())])?;
+    let rd = cc
+        .reference_dofs(0)
+        .ok_or_else(|| ErrorKind::result("no reference DOFs"))?;
+    let mut out = Quantities::new();
 
     // (1) load at the reference vs the distributed load Wᵀ F on the unlinked component
     let xs: Vec<[f64; 3]> = top.iter().map(|&i| lat.coords[i]).collect();
-    let w = crate::mpc::rbe3_weights(reference, &xs, &vec![1.0; top.len()])?;
+    let w = rbe3_weights(reference, &xs, &vec![1.0; top.len()]).map_err(ErrorKind::Result)?;
     let load = [1.0e3, -2.0e3, 5.0e3, 40.0, -70.0, 120.0];
     let mut f_dist = vec![0.0; k.nrows()];
     let (mut fsum, mut msum) = ([0.0f64; 3], [0.0f64; 3]);
@@ -150,7 +132,9 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         let mut fi = [0.0; 3];
         for t in 0..3 {
             fi[t] = (0..6).map(|r| w[r][3 * a + t] * load[r]).sum();
-            let dof = dofs.free_index(node * 6 + t).ok_or("fixed face DOF")?;
+            let dof = dofs
+                .free_index(node * 6 + t)
+                .ok_or_else(|| ErrorKind::result("fixed face DOF"))?;
             f_dist[dof] = fi[t];
             fsum[t] += fi[t];
         }
@@ -167,19 +151,23 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     let res_m = ((0..3).map(|t| (msum[t] - load[3 + t]).powi(2)).sum::<f64>()).sqrt() / 1.5e2;
     out.insert("distributed_force_resultant_error".into(), res_f);
     out.insert("distributed_moment_resultant_error".into(), res_m);
-    let u_dist = fe_core::linalg::static_solve(&k, &f_dist).map_err(|e| e.to_string())?;
+    let u_dist = fe_core::linalg::static_solve(&k, &f_dist)?;
     let mut f_ref = vec![0.0; cc.n()];
     for j in 0..6 {
         f_ref[rd[j]] = load[j];
     }
-    let ut = fe_core::linalg::static_solve(&cc.k, &f_ref).map_err(|e| e.to_string())?;
-    let u_link = cc.expand(&ut).map_err(|e| e.to_string())?;
+    let ut = fe_core::linalg::static_solve(&cc.k, &f_ref)?;
+    let u_link = cc.expand(&ut)?;
     out.insert("static_equivalence_error".into(), rel(&u_link, &u_dist));
     // the reference node's motion is the least-squares fit of the face translations
     let mut face_t = Vec::new();
     for &node in &top {
         for t in 0..3 {
-            face_t.push(u_link[dofs.free_index(node * 6 + t).ok_or("fixed face DOF")?]);
+            face_t.push(
+                u_link[dofs
+                    .free_index(node * 6 + t)
+                    .ok_or_else(|| ErrorKind::result("fixed face DOF"))?],
+            );
         }
     }
     let fit: Vec<f64> = (0..6)
@@ -192,9 +180,8 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     let dofs_free = DofMap::new(lat.coords.len());
     let mut dofs_free = dofs_free;
     dofs_free.renumber();
-    let (kf, mf) = lat.assemble(&dofs_free).map_err(|e| e.to_string())?;
-    let ccf = ConstrainedComponent::new(&kf, &mf, &dofs_free, &lat.coords, &[Mpc::Rbe3(link)])
-        .map_err(|e| e.to_string())?;
+    let (kf, mf) = lat.assemble(&dofs_free)?;
+    let ccf = ConstrainedComponent::new(&kf, &mf, &dofs_free, &lat.coords, &[Mpc::Rbe3(link)])?;
     let rigid = [1e-3, -2e-3, 3e-3, 2e-4, -1e-4, 3e-4];
     let field = |x: [f64; 3]| -> [f64; 6] {
         let d = [
@@ -221,11 +208,13 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
             }
         }
     }
-    let rdf = ccf.reference_dofs(0).ok_or("no reference DOFs")?;
+    let rdf = ccf
+        .reference_dofs(0)
+        .ok_or_else(|| ErrorKind::result("no reference DOFs"))?;
     for j in 0..6 {
         ut[rdf[j]] = rigid[j];
     }
-    let u = ccf.expand(&ut).map_err(|e| e.to_string())?;
+    let u = ccf.expand(&ut)?;
     let exact: Vec<f64> = (0..dofs_free.n_free())
         .map(|f| {
             let g = dofs_free.global_of_free(f);
@@ -242,8 +231,7 @@ fn rbe3_link(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     );
 
     // (3) CB of the clamped, linked component onto the reference node only
-    let s = convergence_study(&cc.k, &cc.m, &rd, &[], &p.mode_counts, p.n_freq, 1e-8)
-        .map_err(|e| e.to_string())?;
+    let s = convergence_study(&cc.k, &cc.m, &rd, &[], &p.mode_counts, p.n_freq, 1e-8)?;
     study_quantities(&s, p.documented_modes, &mut out)?;
     out.insert("n_reduced".into(), s.n_reduced as f64);
     Ok(out)

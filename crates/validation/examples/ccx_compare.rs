@@ -1,6 +1,9 @@
 //! Print the per-mode comparison of the `fe-shell-ccx-*` cases.
-//! `cargo run --release -p fe-shell --example ccx_compare`
+//! `cargo run --release -p flexdrive-validation --example ccx_compare`
 use std::path::PathBuf;
+
+use validation::{CaseContext, error_chain};
+
 fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../validation/cases");
     for name in [
@@ -11,8 +14,8 @@ fn main() {
         "holed-annulus",
     ] {
         let dir = root.join(format!("fe-shell-ccx-{name}"));
-        match fe_shell::validation::run("fe-shell/ccx", &dir) {
-            Some(Ok(m)) => {
+        match validation::run(&CaseContext::new(dir, "fe-shell/ccx")) {
+            Ok(m) => {
                 println!(
                     "{name}: n_rigid {} (ccx {}), max_rel_err {:.4}",
                     m["n_rigid"], m["n_rigid_ccx"], m["max_rel_err"]
@@ -23,7 +26,7 @@ fn main() {
                     println!("  {i:2}  {a:10.3}  {b:10.3}  {:+.2} %", 100.0 * (a - b) / b);
                 }
             }
-            other => println!("{name}: {other:?}"),
+            Err(e) => println!("{name}: {}", error_chain(&e)),
         }
     }
 }

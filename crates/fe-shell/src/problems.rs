@@ -1,87 +1,29 @@
-//! Validation runners (`runner = "fe-shell/<name>"` in a case's `case.toml`).
+//! Reference problems of the shell literature, solved with this crate's
+//! element and generators (docs/theory/shells.md §8; the validation cases
+//! `fe-shell-*` compare them with the published values), and the CalculiX
+//! cross-check models ([`ccx_model`]).
 //!
-//! | runner | problem | returns |
+//! | problem | set-up | returns |
 //! |---|---|---|
-//! | `scordelis-lo` | Scordelis–Lo roof, ¼ model, self-weight | `w_mid_edge` (finest mesh), `w_n<N>` per mesh |
-//! | `pinched-cylinder` | pinched cylinder with rigid diaphragms, ⅛ model | `w_load`, `w_n<N>` |
-//! | `pinched-hemisphere` | MacNeal–Harder hemisphere with 18° hole, ¼ model | `u_load`, `u_n<N>` |
-//! | `twisted-beam` | MacNeal–Harder twisted beam, both tip loads | `u_inplane`, `u_outofplane`, per refinement |
-//! | `leissa-cantilever` | CFFF square plate frequencies | `lambda1`…`lambda5` |
-//! | `ccx` | modal cross-check against `ccx_frequencies.toml` | `max_rel_err` (NaN when nothing is compared), `n_compared`, `n_elastic_mismatch`, `f<i>_hz`, `ccx_f<i>_hz`, `n_rigid`, `n_rigid_ccx` |
+//! | [`scordelis_lo`] | Scordelis–Lo roof, ¼ model, self-weight | `w_mid_edge` (finest mesh), `w_n<N>` per mesh |
+//! | [`pinched_cylinder`] | pinched cylinder with rigid diaphragms, ⅛ model | `w_load`, `w_n<N>` |
+//! | [`pinched_hemisphere`] | MacNeal–Harder hemisphere with 18° hole, ¼ model | `u_load`, `u_n<N>` |
+//! | [`twisted_beam`] | MacNeal–Harder twisted beam, both tip loads | `u_inplane`, `u_outofplane`, per refinement |
+//! | [`leissa_cantilever`] | CFFF square plate frequencies | `lambda1`…`lambda5` |
 //!
-//! Mesh sizes are read from the optional `[params]` table of `case.toml`
-//! (`meshes = [..]`); the geometry and loads of each benchmark are those of
-//! docs/theory/shells.md §8 (literature set-ups, not tunable).
+//! Each takes the mesh sizes to solve (elements per side, or the
+//! refinement factor of the twisted beam) and returns the results by name;
+//! the geometry and loads are the literature set-ups (not tunable).
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
-use std::path::Path;
-
-use fe_core::{Dof, DofMap, Mesh};
 
 use crate::element::{ShellMaterial, ShellOptions};
 use crate::error::{Result, ShellError};
 use crate::from_mesh::elements_from_mesh;
 use crate::generators::{self, AnnulusSpec, ShellProps};
 use crate::model::{assemble, fix_orphans, fix_where, load_vector};
-
-/// Entry point for `cargo xtask validate`: `None` for runners not of this
-/// crate, else the computed quantities.
-pub fn run(
-    runner: &str,
-    case_dir: &Path,
-) -> Option<std::result::Result<BTreeMap<String, f64>, String>> {
-    let name = runner.strip_prefix("fe-shell/")?;
-    Some(run_named(name, case_dir).map_err(|e| e.to_string()))
-}
-
-fn run_named(name: &str, dir: &Path) -> Result<BTreeMap<String, f64>> {
-    let params = read_params(dir)?;
-    match name {
-        "scordelis-lo" => scordelis_lo(&meshes(&params, &[4, 8, 16])),
-        "pinched-cylinder" => pinched_cylinder(&meshes(&params, &[8, 16, 32])),
-        "pinched-hemisphere" => pinched_hemisphere(&meshes(&params, &[4, 8, 16])),
-        "twisted-beam" => twisted_beam(&meshes(&params, &[1, 2, 4])),
-        "leissa-cantilever" => leissa_cantilever(&meshes(&params, &[4, 8, 16])),
-        "ccx" => {
-            let model = params
-                .get("model")
-                .and_then(|v| v.as_str())
-                .ok_or_else(|| ShellError::Validation("[params] model missing".into()))?;
-            ccx_compare(model, dir)
-        }
-        other => Err(ShellError::Validation(format!(
-            "unknown runner fe-shell/{other}"
-        ))),
-    }
-}
-
-fn read_params(dir: &Path) -> Result<toml::Table> {
-    let path = dir.join("case.toml");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| ShellError::Validation(format!("{}: {e}", path.display())))?;
-    let t: toml::Table = text
-        .parse()
-        .map_err(|e| ShellError::Validation(format!("{}: {e}", path.display())))?;
-    Ok(t.get("params")
-        .and_then(|p| p.as_table())
-        .cloned()
-        .unwrap_or_default())
-}
-
-fn meshes(p: &toml::Table, default: &[usize]) -> Vec<usize> {
-    p.get("meshes")
-        .and_then(|m| m.as_array())
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_integer())
-                .filter(|&v| v > 0)
-                .map(|v| v as usize)
-                .collect::<Vec<_>>()
-        })
-        .filter(|v| !v.is_empty())
-        .unwrap_or_else(|| default.to_vec())
-}
+use fe_core::{Dof, DofMap, Mesh};
 
 fn props(t: f64, e: f64, nu: f64, rho: f64) -> ShellProps {
     ShellProps {
@@ -472,70 +414,4 @@ pub fn ccx_model(name: &str) -> Result<(Mesh, Vec<&'static str>, usize)> {
         }
         other => Err(ShellError::Validation(format!("unknown ccx model {other}"))),
     }
-}
-
-/// Read `frequencies_hz` from a case's `ccx_frequencies.toml`.
-pub fn read_ccx_frequencies(dir: &Path) -> Result<Vec<f64>> {
-    let path = dir.join("ccx_frequencies.toml");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| ShellError::Validation(format!("{}: {e}", path.display())))?;
-    let t: toml::Table = text
-        .parse()
-        .map_err(|e| ShellError::Validation(format!("{}: {e}", path.display())))?;
-    let arr = t
-        .get("frequencies_hz")
-        .and_then(|v| v.as_array())
-        .ok_or_else(|| ShellError::Validation(format!("{}: no frequencies_hz", path.display())))?;
-    Ok(arr
-        .iter()
-        .filter_map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-        .collect())
-}
-
-fn ccx_compare(model: &str, dir: &Path) -> Result<BTreeMap<String, f64>> {
-    let (mesh, clamped, modes) = ccx_model(model)?;
-    let reference = read_ccx_frequencies(dir)?;
-    let run = crate::model::modal_analysis(&mesh, &clamped, modes, ShellOptions::default(), 2)?;
-    let mut out = BTreeMap::new();
-    let fmax = run
-        .frequencies_hz
-        .iter()
-        .fold(0.0f64, |m, f| m.max(f.abs()));
-    // rigid-body modes: |f| below 10⁻³ of the highest computed frequency
-    let rigid = |f: f64| f.abs() < 1e-3 * fmax;
-    let ours: Vec<f64> = run
-        .frequencies_hz
-        .iter()
-        .copied()
-        .filter(|&f| !rigid(f))
-        .collect();
-    let theirs: Vec<f64> = reference.iter().copied().filter(|&f| !rigid(f)).collect();
-    out.insert(
-        "n_rigid".into(),
-        run.frequencies_hz.iter().filter(|&&f| rigid(f)).count() as f64,
-    );
-    out.insert(
-        "n_rigid_ccx".into(),
-        reference.iter().filter(|&&f| rigid(f)).count() as f64,
-    );
-    let mut errs = Vec::new();
-    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-        out.insert(format!("f{}_hz", i + 1), *a);
-        out.insert(format!("ccx_f{}_hz", i + 1), *b);
-        errs.push(((a - b) / b).abs());
-    }
-    // NaN when nothing was compared or a pair's error is NaN, so that the
-    // check fails (a fold from 0 with `max` would pass both)
-    let worst = if errs.is_empty() || errs.iter().any(|e| e.is_nan()) {
-        f64::NAN
-    } else {
-        errs.iter().fold(0.0f64, |m, &e| m.max(e))
-    };
-    out.insert("n_compared".into(), ours.len().min(theirs.len()) as f64);
-    out.insert(
-        "n_elastic_mismatch".into(),
-        ours.len().abs_diff(theirs.len()) as f64,
-    );
-    out.insert("max_rel_err".into(), worst);
-    Ok(out)
 }

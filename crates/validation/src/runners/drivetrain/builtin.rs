@@ -1,4 +1,4 @@
-//! Validation runner `drivetrain/builtin` for a built-in turbine (case
+//! Runner `drivetrain/builtin` for a built-in turbine (case
 //! section `[model]`: `name`, `rpm`).
 //!
 //! Quantities:
@@ -6,7 +6,7 @@
 //!   teeth;
 //! * `reduced_vs_full_max_rel_diff`, `min_mac`, `reduced_vs_full_pairs`:
 //!   the first 12 modes of the reduced model against the full model
-//!   ([`crate::modal::reduced_full_agreement`]);
+//!   ([`drivetrain::modal::reduced_full_agreement`]);
 //! * the first drive-train torsional mode with the rotor inertia of the
 //!   description, generator rotation held (`torsion_locked_hz`) and free
 //!   (`torsion_free_hz`, the first mode above 0.01 Hz), the static
@@ -19,13 +19,13 @@
 //!   energy of the free model's rigid rotation; `inertia_lss_*_kgm2` split
 //!   it into rotor, generator `J_g N²` and gearbox), as ratios
 //!   `torsion_*_over_two_inertia` (docs/theory/drivetrain.md §12).
-use std::collections::BTreeMap;
 use std::f64::consts::TAU;
-use std::path::Path;
 
-use crate::config::{LoadedConfig, TorsionBoundary};
-use crate::modal::{modal, reduced_full_agreement};
-use crate::model::{Drivetrain, ModelKind};
+use drivetrain::config::{LoadedConfig, TorsionBoundary};
+use drivetrain::modal::{modal, reduced_full_agreement};
+use drivetrain::model::{Drivetrain, ModelKind};
+
+use crate::{CaseContext, ErrorKind, Quantities};
 
 #[derive(serde::Deserialize)]
 struct Input {
@@ -33,22 +33,21 @@ struct Input {
     rpm: f64,
 }
 
-type Out = BTreeMap<String, f64>;
+type Out = Quantities;
 
-/// Run the case in `dir`.
-pub fn run(dir: &Path) -> Result<Out, String> {
-    let inp: Input = crate::validation::case_section(dir, "model")?;
-    let e = |e: crate::error::DrivetrainError| e.to_string();
-    let cfg = LoadedConfig::named(&inp.name).map_err(e)?;
-    let dt = Drivetrain::build(&cfg).map_err(e)?;
+/// Run the case of `ctx`.
+pub(crate) fn run(ctx: &CaseContext) -> Result<Out, ErrorKind> {
+    let inp: Input = ctx.section("model")?;
+    let cfg = LoadedConfig::named(&inp.name)?;
+    let dt = Drivetrain::build(&cfg)?;
     let mut out = Out::new();
     out.insert("ratio".into(), dt.gearbox.ratio());
     for (k, f) in dt.gearbox.mesh_frequencies_hz(inp.rpm).iter().enumerate() {
         out.insert(format!("f_mesh{}_hz", k + 1), *f);
     }
-    let red = dt.model(ModelKind::Reduced).map_err(e)?;
-    let full = dt.model(ModelKind::Full).map_err(e)?;
-    let a = reduced_full_agreement(&red, &full, 12).map_err(e)?;
+    let red = dt.model(ModelKind::Reduced)?;
+    let full = dt.model(ModelKind::Full)?;
+    let a = reduced_full_agreement(&red, &full, 12)?;
     out.insert("reduced_vs_full_max_rel_diff".into(), a.max_rel_diff);
     out.insert("reduced_vs_full_pairs".into(), a.pairs as f64);
     out.insert("min_mac".into(), a.min_mac);
@@ -57,26 +56,27 @@ pub fn run(dir: &Path) -> Result<Out, String> {
 }
 
 /// The drive-train torsional modes and stiffness (see the module docs).
-fn torsion(cfg: &LoadedConfig, out: &mut Out) -> Result<(), String> {
-    let e = |e: crate::error::DrivetrainError| e.to_string();
+fn torsion(cfg: &LoadedConfig, out: &mut Out) -> Result<(), ErrorKind> {
     let with = |b: TorsionBoundary| {
         let mut c = cfg.clone();
         c.model.generator.boundary = b;
         c
     };
-    let locked = Drivetrain::build(&with(TorsionBoundary::Locked)).map_err(e)?;
-    let lm = locked.model(ModelKind::Reduced).map_err(e)?;
-    let f_locked = modal(&lm, 1).map_err(e)?.frequencies_hz[0];
+    let locked = Drivetrain::build(&with(TorsionBoundary::Locked))?;
+    let lm = locked.model(ModelKind::Reduced)?;
+    let f_locked = modal(&lm, 1)?.frequencies_hz[0];
     let k = static_torsional_stiffness(&locked, &lm)?;
-    let free = Drivetrain::build(&with(TorsionBoundary::Free)).map_err(e)?;
-    let fm = free.model(ModelKind::Reduced).map_err(e)?;
-    let modes = modal(&fm, 4).map_err(e)?;
+    let free = Drivetrain::build(&with(TorsionBoundary::Free))?;
+    let fm = free.model(ModelKind::Reduced)?;
+    let modes = modal(&fm, 4)?;
     let f_free = modes
         .frequencies_hz
         .iter()
         .copied()
         .find(|f| *f > 0.01)
-        .ok_or("free model: no mode above 0.01 Hz among the first four")?;
+        .ok_or_else(|| {
+            ErrorKind::result("free model: no mode above 0.01 Hz among the first four")
+        })?;
     let jr = cfg.model.rotor.inertia_kgm2;
     let n = locked.gearbox.ratio();
     let jg = cfg.model.generator.inertia_kgm2 * n * n;
@@ -104,18 +104,22 @@ fn torsion(cfg: &LoadedConfig, out: &mut Out) -> Result<(), String> {
 /// first, 0 Hz) scaled to a unit rotor rotation.
 fn rigid_mode_inertia(
     dt: &Drivetrain,
-    m: &crate::model::LinearModel,
-    modes: &crate::modal::ModalAnalysis,
-) -> Result<f64, String> {
+    m: &drivetrain::model::LinearModel,
+    modes: &drivetrain::modal::ModalAnalysis,
+) -> Result<f64, ErrorKind> {
     let i = m
         .coordinate(dt.rotor_node, 5)
-        .ok_or("the rotor's θz is not a model coordinate")?;
-    let phi = modes.result.modes.first().ok_or("free model: no mode")?;
+        .ok_or_else(|| ErrorKind::result("the rotor's θz is not a model coordinate"))?;
+    let phi = modes
+        .result
+        .modes
+        .first()
+        .ok_or_else(|| ErrorKind::result("free model: no mode"))?;
     if !(modes.frequencies_hz[0] < 0.01) || phi[i] == 0.0 {
-        return Err(format!(
+        return Err(ErrorKind::result(format!(
             "free model: the first mode ({} Hz) is not the rigid rotation",
             modes.frequencies_hz[0]
-        ));
+        )));
     }
     let mut mphi = vec![0.0; m.n()];
     m.m.matvec(phi, &mut mphi);
@@ -127,18 +131,20 @@ fn rigid_mode_inertia(
 /// generator held: one sparse Cholesky solve of the reduced stiffness.
 fn static_torsional_stiffness(
     dt: &Drivetrain,
-    m: &crate::model::LinearModel,
-) -> Result<f64, String> {
+    m: &drivetrain::model::LinearModel,
+) -> Result<f64, ErrorKind> {
     let i = m
         .coordinate(dt.rotor_node, 5)
-        .ok_or("the rotor's θz is not a model coordinate")?;
-    let chol = fe_core::linalg::SparseCholesky::new(&m.k, "reduced stiffness (generator held)")
-        .map_err(|e| e.to_string())?;
+        .ok_or_else(|| ErrorKind::result("the rotor's θz is not a model coordinate"))?;
+    let chol = fe_core::linalg::SparseCholesky::new(&m.k, "reduced stiffness (generator held)")?;
     let mut b = vec![0.0; m.n()];
     b[i] = 1.0;
-    chol.solve_vec(&mut b).map_err(|e| e.to_string())?;
+    chol.solve_vec(&mut b)?;
     if !(b[i] > 0.0) {
-        return Err(format!("rotor twist {} rad under a unit torque", b[i]));
+        return Err(ErrorKind::result(format!(
+            "rotor twist {} rad under a unit torque",
+            b[i]
+        )));
     }
     Ok(1.0 / b[i])
 }

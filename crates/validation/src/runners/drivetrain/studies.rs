@@ -1,4 +1,4 @@
-//! Validation runner `drivetrain/paper-studies`: the paper's speed sweep
+//! Runner `drivetrain/paper-studies`: the paper's speed sweep
 //! (Fig. 8/9) and excitation study (Table 5, Figs. 12–17) on the built-in
 //! model.
 //!
@@ -29,10 +29,13 @@ use std::path::Path;
 
 use fe_core::signal::{amplitude_near, largest_lines};
 
-use crate::config::LoadedConfig;
-use crate::model::{Drivetrain, ModelKind};
-use crate::simulate::{ExcitationSet, SimOptions};
-use crate::studies::{OrderLine, RpmRange, collect, crossings, peaks, run_source, sweep};
+use drivetrain::config::LoadedConfig;
+use drivetrain::model::{Drivetrain, ModelKind};
+use drivetrain::simulate::{ExcitationSet, SimOptions};
+use drivetrain::studies::{OrderLine, RpmRange, collect, crossings, peaks, run_source, sweep};
+
+use crate::input::read_toml;
+use crate::{CaseContext, ErrorKind, Quantities};
 
 #[derive(serde::Deserialize)]
 struct Input {
@@ -51,7 +54,7 @@ struct Input {
 /// random speed would pass; the union of the intervals `[c − tol, c + tol]`
 /// clipped to the range, over `hi − lo` (see the case notes of
 /// `drivetrain-paper-studies`). Cost O(n log n) for n crossings.
-pub fn null_fraction(rpm: &[f64], tol: f64, lo: f64, hi: f64) -> f64 {
+pub(crate) fn null_fraction(rpm: &[f64], tol: f64, lo: f64, hi: f64) -> f64 {
     let mut iv: Vec<(f64, f64)> = rpm
         .iter()
         .map(|c| ((c - tol).max(lo), (c + tol).min(hi)))
@@ -85,7 +88,7 @@ fn nearest_distance(cr: &[f64], rpm: f64) -> f64 {
 /// (see the case notes of `drivetrain-paper-studies`). 1 when `k` is 0 or
 /// exceeds `n`; NaN in `d` or `observed` gives NaN. Cost O(C(n, k) · k):
 /// 5·10⁵ subsets for the case's 59 speeds and 4 peaks.
-pub fn null_p_mean_at_most(d: &[f64], k: usize, observed: f64) -> f64 {
+pub(crate) fn null_p_mean_at_most(d: &[f64], k: usize, observed: f64) -> f64 {
     if observed.is_nan() || d.iter().any(|x| x.is_nan()) {
         return f64::NAN;
     }
@@ -117,9 +120,11 @@ fn second_harmonic_ratio(
     s: &fe_core::signal::Spectrum,
     sep: f64,
     tol: f64,
-) -> Result<(f64, f64), String> {
+) -> Result<(f64, f64), ErrorKind> {
     let l = largest_lines(s, 1, sep);
-    let main = l.first().ok_or("no spectral line")?;
+    let main = l
+        .first()
+        .ok_or_else(|| ErrorKind::result("no spectral line"))?;
     let h = amplitude_near(s, 2.0 * main.frequency_hz, tol).map_or(0.0, |x| x.amplitude);
     Ok((main.frequency_hz, h / main.amplitude))
 }
@@ -130,45 +135,46 @@ fn torque_2f_over_f(
     dt: &Drivetrain,
     o: &SimOptions,
     set: ExcitationSet,
-    r: &crate::simulate::SimResult,
+    r: &drivetrain::simulate::SimResult,
     sep: f64,
-) -> Result<f64, String> {
+) -> Result<f64, ErrorKind> {
     let mut oo = o.clone();
     oo.excitation = set;
-    let (a, _) = crate::simulate::aero_torque(&dt.config, &oo).map_err(|e| e.to_string())?;
+    let (a, _) = drivetrain::simulate::aero_torque(&dt.config, &oo)?;
     let k0 = r.first_after(o.skip_s);
     let times = r.times.get(k0..).unwrap_or(&[]);
-    let x = a.sample(times).map_err(|e| e.to_string())?;
-    let sp = fe_core::signal::amplitude_spectrum(&x, r.dt_out, fe_core::signal::Window::Hann, true)
-        .map_err(|e| e.to_string())?;
+    let x = a.sample(times)?;
+    let sp =
+        fe_core::signal::amplitude_spectrum(&x, r.dt_out, fe_core::signal::Window::Hann, true)?;
     Ok(second_harmonic_ratio(&sp, sep, 0.03)?.1)
 }
 
-type Out = BTreeMap<String, f64>;
-type Runs = Vec<(crate::studies::SourceResult, crate::simulate::SimResult)>;
+type Out = Quantities;
+type Runs = Vec<(
+    drivetrain::studies::SourceResult,
+    drivetrain::simulate::SimResult,
+)>;
 
-/// Run the case in `dir`.
-pub fn run(dir: &Path) -> Result<Out, String> {
-    let inp: Input = crate::validation::case_section(dir, "input")?;
-    let e = |e: crate::error::DrivetrainError| e.to_string();
-    let cfg = LoadedConfig::builtin().map_err(e)?;
-    let dt = Drivetrain::build(&cfg).map_err(e)?;
-    let red = dt.model(ModelKind::Reduced).map_err(e)?;
+/// Run the case of `ctx`.
+pub(crate) fn run(ctx: &CaseContext) -> Result<Out, ErrorKind> {
+    let inp: Input = ctx.section("input")?;
+    let cfg = LoadedConfig::builtin()?;
+    let dt = Drivetrain::build(&cfg)?;
+    let red = dt.model(ModelKind::Reduced)?;
     let mut out = Out::new();
     let (pts, results) = sweep_checks(&dt, &red, &inp, &mut out)?;
     let mut o = SimOptions::from_config(&dt.config, ExcitationSet::ALL);
     o.duration_s = inp.excitation_duration_s;
     o.skip_s = inp.excitation_skip_s;
     let runs = excitation_runs(&dt, &red, &o)?;
-    ranking_checks(&runs, dir, &inp, &mut out)?;
+    ranking_checks(&runs, ctx, &inp, &mut out)?;
     let spectra: BTreeMap<String, fe_core::signal::Spectrum> = runs
         .iter()
         .map(|(src, r)| {
-            crate::output::channel_spectrum(r, "gear4.theta_z", o.skip_s)
+            drivetrain::output::channel_spectrum(r, "gear4.theta_z", o.skip_s)
                 .map(|sp| (src.source.clone(), sp))
-                .map_err(e)
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, drivetrain::DrivetrainError>>()?;
     spectral_checks(&dt, &o, &runs, &spectra, &mut out)?;
     // Table 4: absolute amplitudes of every gear under heave (reported)
     if let Some((h, _)) = runs.iter().find(|(r, _)| r.source == "heave") {
@@ -176,7 +182,7 @@ pub fn run(dir: &Path) -> Result<Out, String> {
             out.insert(format!("heave_abs.{k}"), *v);
         }
     }
-    if let Some(pd) = crate::validation::plot_dir() {
+    if let Some(pd) = ctx.plot_folder()? {
         report_plots(pd, &pts, &results, &spectra)?;
     }
     Ok(out)
@@ -186,19 +192,18 @@ pub fn run(dir: &Path) -> Result<Out, String> {
 /// the f_e12 / 2 f_e12 crossings of the first 30 modes, and the null model.
 fn sweep_checks(
     dt: &Drivetrain,
-    red: &crate::model::LinearModel,
+    red: &drivetrain::model::LinearModel,
     inp: &Input,
     out: &mut Out,
-) -> Result<(Vec<(f64, f64)>, Vec<crate::studies::SpeedResult>), String> {
-    let e = |e: crate::error::DrivetrainError| e.to_string();
-    let range = RpmRange::parse(&inp.sweep_rpm, 0.25).map_err(e)?;
-    let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms").map_err(e)?);
+) -> Result<(Vec<(f64, f64)>, Vec<drivetrain::studies::SpeedResult>), ErrorKind> {
+    let range = RpmRange::parse(&inp.sweep_rpm, 0.25)?;
+    let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms")?);
     o.duration_s = inp.sweep_duration_s;
     o.skip_s = inp.sweep_skip_s;
     let tmp = std::env::temp_dir().join(format!("flexdrive-validate-sweep-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let key = crate::fingerprint::RunKey::new(&dt.config, &o).map_err(e)?;
+    let key = drivetrain::fingerprint::RunKey::new(&dt.config, &o)?;
     let speeds = range.speeds();
     sweep(
         dt,
@@ -211,9 +216,8 @@ fn sweep_checks(
         (0, 1),
         false,
         &|_| {},
-    )
-    .map_err(e)?;
-    let results = collect(std::slice::from_ref(&tmp)).map_err(e);
+    )?;
+    let results = collect(std::slice::from_ref(&tmp));
     let _ = std::fs::remove_dir_all(&tmp);
     let results = results?;
     let pts: Vec<(f64, f64)> = results
@@ -225,7 +229,7 @@ fn sweep_checks(
             )
         })
         .collect();
-    let modes = crate::modal::modal(red, 30).map_err(e)?;
+    let modes = drivetrain::modal::modal(red, 30)?;
     let f = dt.gearbox.mesh_frequencies_hz(1.0);
     let lines = vec![
         OrderLine {
@@ -277,24 +281,28 @@ fn sweep_checks(
 /// Every excitation alone and all together (in parallel).
 fn excitation_runs(
     dt: &Drivetrain,
-    red: &crate::model::LinearModel,
+    red: &drivetrain::model::LinearModel,
     o: &SimOptions,
-) -> Result<Runs, String> {
-    let e = |e: crate::error::DrivetrainError| e.to_string();
+) -> Result<Runs, ErrorKind> {
     let mut names: Vec<&str> = ExcitationSet::NAMES.to_vec();
     names.push("all");
     use rayon::prelude::*;
     names
         .par_iter()
         .map(|n| {
-            let set = ExcitationSet::parse(n).map_err(e)?;
-            run_source(dt, red, o, n, set).map_err(e)
+            let set = ExcitationSet::parse(n)?;
+            Ok(run_source(dt, red, o, n, set)?)
         })
         .collect()
 }
 
 /// Table 5: rank and amplitude of every source, log ratios to the paper.
-fn ranking_checks(runs: &Runs, dir: &Path, inp: &Input, out: &mut Out) -> Result<(), String> {
+fn ranking_checks(
+    runs: &Runs,
+    ctx: &CaseContext,
+    inp: &Input,
+    out: &mut Out,
+) -> Result<(), ErrorKind> {
     let amp = |n: &str| {
         runs.iter()
             .find(|(r, _)| r.source == n)
@@ -302,15 +310,11 @@ fn ranking_checks(runs: &Runs, dir: &Path, inp: &Input, out: &mut Out) -> Result
     };
     let mut rank: Vec<(&str, f64)> = ExcitationSet::NAMES.iter().map(|n| (*n, amp(n))).collect();
     rank.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let t5p = dir.join(&inp.table5);
-    let t5: toml::Table = toml::from_str(
-        &std::fs::read_to_string(&t5p).map_err(|x| format!("{}: {x}", t5p.display()))?,
-    )
-    .map_err(|x| format!("{}: {x}", t5p.display()))?;
+    let t5 = read_toml(&ctx.file(&inp.table5))?;
     let t5 = t5
         .get("table5_gear4_theta_z_amplitude_1e-5_rad")
         .and_then(|v| v.as_table())
-        .ok_or("paper_tables.toml: no Table 5")?;
+        .ok_or_else(|| ErrorKind::result("paper_tables.toml: no Table 5"))?;
     for (i, (n, a)) in rank.iter().enumerate() {
         out.insert(format!("rank_{n}"), (i + 1) as f64);
         out.insert(format!("amp_{n}_rad"), *a);
@@ -358,9 +362,12 @@ fn spectral_checks(
     runs: &Runs,
     spectra: &BTreeMap<String, fe_core::signal::Spectrum>,
     out: &mut Out,
-) -> Result<(), String> {
-    let e = |e: crate::error::DrivetrainError| e.to_string();
-    let spec = |n: &str| spectra.get(n).ok_or_else(|| format!("no run for {n}"));
+) -> Result<(), ErrorKind> {
+    let spec = |n: &str| {
+        spectra
+            .get(n)
+            .ok_or_else(|| ErrorKind::result(format!("no run for {n}")))
+    };
     let sep = 0.04;
     // Table 5's measure: the paper reads amplitudes off spectra, so the
     // largest spectral line of every source is reported beside half the
@@ -400,8 +407,8 @@ fn spectral_checks(
         let (_, r) = runs
             .iter()
             .find(|(src, _)| src.source == n)
-            .ok_or_else(|| format!("no run for {n}"))?;
-        let set = ExcitationSet::parse(n).map_err(e)?;
+            .ok_or_else(|| ErrorKind::result(format!("no run for {n}")))?;
+        let set = ExcitationSet::parse(n)?;
         let input = torque_2f_over_f(dt, o, set, r, sep)?;
         out.insert(format!("{n}_torque_2f_over_f"), input);
         out.insert(format!("{n}_2f_over_f_vs_torque"), ratio / input);
@@ -421,23 +428,26 @@ fn spectral_checks(
 fn report_plots(
     pd: &Path,
     pts: &[(f64, f64)],
-    results: &[crate::studies::SpeedResult],
+    results: &[drivetrain::studies::SpeedResult],
     spectra: &BTreeMap<String, fe_core::signal::Spectrum>,
-) -> Result<(), String> {
-    let spec = |n: &str| spectra.get(n).ok_or_else(|| format!("no run for {n}"));
-    std::fs::create_dir_all(pd).map_err(|x| x.to_string())?;
+) -> Result<(), ErrorKind> {
+    let spec = |n: &str| {
+        spectra
+            .get(n)
+            .ok_or_else(|| ErrorKind::result(format!("no run for {n}")))
+    };
     let pl = |name: &str,
               t: &str,
               xl: &str,
               yl: &str,
               pts: Vec<(f64, f64)>,
               log: bool|
-     -> Result<(), String> {
+     -> Result<(), ErrorKind> {
         fe_core::plot::LinePlot::new(t, xl, yl)
             .series(name, pts)
             .log_y(log)
-            .write(&pd.join(format!("{name}.png")))
-            .map_err(|x| x.to_string())
+            .write(&pd.join(format!("{name}.png")))?;
+        Ok(())
     };
     pl(
         "sweep_gear4_theta_z",

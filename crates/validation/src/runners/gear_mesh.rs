@@ -1,7 +1,6 @@
-//! Validation runners for `cargo xtask validate` (cases in
-//! `validation/cases/gear-mesh-*/case.toml`).
+//! Runners `gear-mesh/...` (cases in `validation/cases/gear-mesh-*/case.toml`).
 //!
-//! Runners (all on the built-in [`crate::paper::paper_gearbox`] sample):
+//! Runners (all on the built-in [`gear_mesh::paper::paper_gearbox`] sample):
 //! * `gear-mesh/frequencies`: mesh frequencies at the `[input]` speeds
 //!   `rated_rpm` and `range_rpm = [lo, hi]`: keys `f_p_hz_rated`,
 //!   `f_e12_hz_rated`, `f_e34_hz_rated`, `f_p_hz_lo`, `f_p_hz_hi`, … ;
@@ -18,92 +17,30 @@
 //! * `gear-mesh/phasing`: `gamma_sun_<n>`, `gamma_ring_<n>`, `gamma_rs`,
 //!   approach lengths `approach_sun_planet_mm`, `approach_planet_ring_mm`.
 
-use std::collections::BTreeMap;
-use std::path::Path;
+use gear_mesh::alpha::{Flank, HelixProjection, MeshKind, MeshLayout, mesh_vector};
+use gear_mesh::iso::{InternalVirtualTeeth, ToothOrder};
+use gear_mesh::paper::{PAIR_NAMES, PaperGearbox, PaperLayout, paper_gearbox};
+use gear_mesh::stiffness::MeshStiffness;
 
-use crate::alpha::{Flank, HelixProjection, MeshKind, MeshLayout, mesh_vector};
-use crate::error::{GearError, Result};
-use crate::iso::{InternalVirtualTeeth, ToothOrder};
-use crate::paper::{PAIR_NAMES, PaperGearbox, PaperLayout, paper_gearbox};
-use crate::stiffness::MeshStiffness;
-
-/// Run `runner` for the case in `case_dir`. `None` when the runner is not
-/// this crate's (names start with `gear-mesh/`).
-pub fn run(
-    runner: &str,
-    case_dir: &Path,
-) -> Option<std::result::Result<BTreeMap<String, f64>, String>> {
-    let name = runner.strip_prefix("gear-mesh/")?;
-    let r = match name {
-        "frequencies" => frequencies(case_dir),
-        "stiffness" => stiffness(),
-        "contact-ratios" => contact_ratios(),
-        "alpha-example" => alpha_example(),
-        "phasing" => phasing(),
-        _ => Err(GearError::Validation {
-            case: case_dir.display().to_string(),
-            reason: format!("unknown runner `{runner}`"),
-        }),
-    };
-    Some(r.map_err(|e| e.to_string()))
-}
+use crate::input::{as_number, number};
+use crate::{CaseContext, ErrorKind, Quantities};
 
 fn key(pair: &str) -> String {
     pair.replace('-', "_")
 }
 
-fn read_input(case_dir: &Path) -> Result<toml::Table> {
-    let path = case_dir.join("case.toml");
-    let err = |reason: String| GearError::Validation {
-        case: path.display().to_string(),
-        reason,
-    };
-    let text = std::fs::read_to_string(&path).map_err(|e| err(e.to_string()))?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| err(e.to_string()))?;
-    match table.get("input") {
-        Some(toml::Value::Table(t)) => Ok(t.clone()),
-        _ => Err(err("missing [input] table".into())),
-    }
-}
-
-fn number(t: &toml::Table, k: &str, case: &Path) -> Result<f64> {
-    match t.get(k) {
-        Some(toml::Value::Float(v)) => Ok(*v),
-        Some(toml::Value::Integer(v)) => Ok(*v as f64),
-        _ => Err(GearError::Validation {
-            case: case.display().to_string(),
-            reason: format!("[input] needs a number `{k}`"),
-        }),
-    }
-}
-
-fn frequencies(case_dir: &Path) -> Result<BTreeMap<String, f64>> {
-    let input = read_input(case_dir)?;
-    let rated = number(&input, "rated_rpm", case_dir)?;
+pub(crate) fn frequencies(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let input = ctx.case_table("input")?;
+    let rated = number(&input, "input", "rated_rpm")?;
     let range = match input.get("range_rpm") {
-        Some(toml::Value::Array(a)) if a.len() == 2 => {
-            let f = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
-            match (f(&a[0]), f(&a[1])) {
-                (Some(lo), Some(hi)) => [lo, hi],
-                _ => {
-                    return Err(GearError::Validation {
-                        case: case_dir.display().to_string(),
-                        reason: "range_rpm must hold two numbers".into(),
-                    });
-                }
-            }
-        }
-        _ => {
-            return Err(GearError::Validation {
-                case: case_dir.display().to_string(),
-                reason: "[input] needs range_rpm = [lo, hi]".into(),
-            });
-        }
+        Some(toml::Value::Array(a)) if a.len() == 2 => match (as_number(&a[0]), as_number(&a[1])) {
+            (Some(lo), Some(hi)) => [lo, hi],
+            _ => return Err(ErrorKind::input("range_rpm must hold two numbers")),
+        },
+        _ => return Err(ErrorKind::input("[input] needs range_rpm = [lo, hi]")),
     };
     let g = paper_gearbox();
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     for (tag, rpm) in [("rated", rated), ("lo", range[0]), ("hi", range[1])] {
         let f = g.mesh_frequencies_hz(rpm)?;
         out.insert(format!("f_p_hz_{tag}"), f[0]);
@@ -122,7 +59,7 @@ fn frequencies(case_dir: &Path) -> Result<BTreeMap<String, f64>> {
 }
 
 /// The ISO variants of docs/theory/gear-mesh.md §12 applied to the sample.
-pub fn variant(name: &str) -> Option<PaperGearbox> {
+fn variant(name: &str) -> Option<PaperGearbox> {
     let mut g = paper_gearbox();
     match name {
         "A" => {
@@ -136,8 +73,8 @@ pub fn variant(name: &str) -> Option<PaperGearbox> {
     Some(g)
 }
 
-fn stiffness() -> Result<BTreeMap<String, f64>> {
-    let mut out = BTreeMap::new();
+pub(crate) fn stiffness(_: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let mut out = Quantities::new();
     for p in paper_gearbox().pairs()? {
         out.insert(format!("k_mean_{}", key(p.name)), p.stiffness.mean());
     }
@@ -156,8 +93,8 @@ fn stiffness() -> Result<BTreeMap<String, f64>> {
     Ok(out)
 }
 
-fn contact_ratios() -> Result<BTreeMap<String, f64>> {
-    let mut out = BTreeMap::new();
+pub(crate) fn contact_ratios(_: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let mut out = Quantities::new();
     for p in paper_gearbox().pairs()? {
         let g = p.geometry();
         out.insert(format!("eps_alpha_{}", key(p.name)), g.contact_ratio);
@@ -172,8 +109,8 @@ fn contact_ratios() -> Result<BTreeMap<String, f64>> {
     Ok(out)
 }
 
-fn alpha_example() -> Result<BTreeMap<String, f64>> {
-    let mut out = BTreeMap::new();
+pub(crate) fn alpha_example(_: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let mut out = Quantities::new();
     let mut g = paper_gearbox();
     g.projection = HelixProjection::ReferenceHelix;
     let pairs = g.pairs()?;
@@ -216,10 +153,10 @@ fn alpha_example() -> Result<BTreeMap<String, f64>> {
     Ok(out)
 }
 
-fn phasing() -> Result<BTreeMap<String, f64>> {
+pub(crate) fn phasing(_: &CaseContext) -> Result<Quantities, ErrorKind> {
     let g = paper_gearbox();
     let ph = g.phasing()?;
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     for (k, (s, r)) in ph.gamma_sun.iter().zip(&ph.gamma_ring).enumerate() {
         out.insert(format!("gamma_sun_{}", k + 1), *s);
         out.insert(format!("gamma_ring_{}", k + 1), *r);
@@ -233,8 +170,8 @@ fn phasing() -> Result<BTreeMap<String, f64>> {
     for (i, p) in pairs.iter().enumerate().take(2) {
         // driven gear index: sun–planet → sun (0), planet–ring → planet (0)
         let driven = match p.driver {
-            crate::phasing::Driver::Gear1 => 1,
-            crate::phasing::Driver::Gear2 => 0,
+            gear_mesh::phasing::Driver::Gear1 => 1,
+            gear_mesh::phasing::Driver::Gear2 => 0,
         };
         out.insert(
             format!("approach_{}_mm", key(PAIR_NAMES[i])),

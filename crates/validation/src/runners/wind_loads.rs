@@ -1,4 +1,4 @@
-//! Validation runners `wind-loads/*` for `cargo xtask validate`.
+//! Runners `wind-loads/...`.
 //!
 //! Each case directory holds a `case.toml` with an `[input]` table; the
 //! runners compute the quantities named by the case's `[[check]]` entries.
@@ -13,65 +13,32 @@
 //! * `wind-loads/turbulence-example`: harmonic amplitudes and band standard
 //!   deviation of the turbulence given in `[input]`.
 
-use std::collections::BTreeMap;
-use std::path::Path;
+use wind_loads::Turbine;
+use wind_loads::turbulence::{AmplitudeRule, Spectrum, Turbulence, TurbulenceParams};
 
-use crate::turbine::Turbine;
-use crate::turbulence::{Spectrum, Turbulence, TurbulenceParams};
-
-/// Run `runner` on the case in `case_dir`; `None` if the runner is not one
-/// of this crate's (`wind-loads/...`).
-pub fn run(runner: &str, case_dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
-    let name = runner.strip_prefix("wind-loads/")?;
-    Some(match name {
-        "table3-aero" => read_input(case_dir).and_then(|i| table3_aero(case_dir, &i)),
-        "power-curve" => read_input(case_dir).and_then(|i| power_curve(case_dir, &i)),
-        "turbulence-example" => read_input(case_dir).and_then(|i| turbulence_example(&i)),
-        other => Err(format!("unknown runner wind-loads/{other}")),
-    })
-}
-
-fn read_toml(path: &Path) -> Result<toml::Table, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    toml::from_str::<toml::Table>(&text).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-fn read_input(case_dir: &Path) -> Result<toml::Table, String> {
-    let case = read_toml(&case_dir.join("case.toml"))?;
-    match case.get("input") {
-        Some(toml::Value::Table(t)) => Ok(t.clone()),
-        _ => Err(format!(
-            "{}/case.toml has no [input] table",
-            case_dir.display()
-        )),
-    }
-}
-
-fn num(t: &toml::Table, key: &str) -> Result<f64, String> {
-    match t.get(key) {
-        Some(toml::Value::Float(x)) => Ok(*x),
-        Some(toml::Value::Integer(i)) => Ok(*i as f64),
-        _ => Err(format!("[input] has no numeric key {key:?}")),
-    }
-}
+use crate::input::{as_number, number, read_toml, table};
+use crate::{CaseContext, ErrorKind, Quantities};
 
 /// The turbine of the `[table3_turbine]` table of the file named by
-/// `[input] paper_tables` (relative to `case_dir`).
-pub fn turbine_from_case(case_dir: &Path, input: &toml::Table) -> Result<Turbine, String> {
+/// `[input] paper_tables` (relative to the case folder).
+fn turbine_from_case(ctx: &CaseContext, input: &toml::Table) -> Result<Turbine, ErrorKind> {
     let rel = match input.get("paper_tables") {
         Some(toml::Value::String(s)) => s.clone(),
-        _ => return Err("[input] has no string key \"paper_tables\"".into()),
+        _ => {
+            return Err(ErrorKind::input(
+                "[input] has no string key \"paper_tables\"",
+            ));
+        }
     };
-    let tables = read_toml(&case_dir.join(rel))?;
-    match tables.get("table3_turbine") {
-        Some(toml::Value::Table(t)) => Turbine::from_table3(t).map_err(|e| e.to_string()),
-        _ => Err("paper tables have no [table3_turbine]".into()),
-    }
+    let tables = read_toml(&ctx.file(rel))?;
+    let t3 = table(&tables, "table3_turbine")?;
+    Ok(Turbine::from_table3(|k| t3.get(k).and_then(as_number))?)
 }
 
-fn table3_aero(case_dir: &Path, input: &toml::Table) -> Result<BTreeMap<String, f64>, String> {
-    let turbine = turbine_from_case(case_dir, input)?;
-    let v = num(input, "wind_speed_m_s")?;
+pub(crate) fn table3_aero(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let input = ctx.case_table("input")?;
+    let turbine = turbine_from_case(ctx, &input)?;
+    let v = number(&input, "input", "wind_speed_m_s")?;
     let rotor = &turbine.rotor;
     let n = 36_000; // 0.01° azimuth grid
     let (mut ws_min, mut ws_max, mut ws_sum, mut ws_quad_diff) = (f64::MAX, f64::MIN, 0.0, 0.0_f64);
@@ -97,10 +64,10 @@ fn table3_aero(case_dir: &Path, input: &toml::Table) -> Result<BTreeMap<String, 
                 ts_quad_diff.max((ts - rotor.tower_shadow_veq_quadrature(v, th, 4000)).abs());
         }
     }
-    let t0 = turbine.steady_torque(v).map_err(|e| e.to_string())?;
+    let t0 = turbine.steady_torque(v)?;
     let gain = 2.0 * t0 / v;
     let (v_peak, p_peak) = turbine.peak_power();
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     out.insert("shear_dc_m_s".into(), ws_sum / n as f64);
     out.insert("shear_3p_amplitude_m_s".into(), 0.5 * (ws_max - ws_min));
     out.insert("shear_closed_vs_quadrature_max_m_s".into(), ws_quad_diff);
@@ -126,50 +93,51 @@ fn table3_aero(case_dir: &Path, input: &toml::Table) -> Result<BTreeMap<String, 
     Ok(out)
 }
 
-fn power_curve(case_dir: &Path, input: &toml::Table) -> Result<BTreeMap<String, f64>, String> {
-    let turbine = turbine_from_case(case_dir, input)?;
+pub(crate) fn power_curve(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let input = ctx.case_table("input")?;
+    let turbine = turbine_from_case(ctx, &input)?;
     let speeds = match input.get("wind_speeds_m_s") {
         Some(toml::Value::Array(a)) => a
             .iter()
-            .map(|x| match x {
-                toml::Value::Float(f) => Ok(*f),
-                toml::Value::Integer(i) => Ok(*i as f64),
-                _ => Err("wind_speeds_m_s must hold numbers".to_string()),
+            .map(|x| {
+                as_number(x).ok_or_else(|| ErrorKind::input("wind_speeds_m_s must hold numbers"))
             })
-            .collect::<Result<Vec<f64>, String>>()?,
-        _ => return Err("[input] has no array \"wind_speeds_m_s\"".into()),
+            .collect::<Result<Vec<f64>, ErrorKind>>()?,
+        _ => return Err(ErrorKind::input("[input] has no array \"wind_speeds_m_s\"")),
     };
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     for v in speeds {
-        let p = turbine.power(v).map_err(|e| e.to_string())?;
+        let p = turbine.power(v)?;
         out.insert(format!("p_{v}_mw"), p / 1e6);
         out.insert(format!("cp_{v}"), turbine.cp(v));
     }
     Ok(out)
 }
 
-fn turbulence_example(input: &toml::Table) -> Result<BTreeMap<String, f64>, String> {
+pub(crate) fn turbulence_example(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let input = ctx.case_table("input")?;
+    let num = |key: &str| number(&input, "input", key);
     let spectrum = match input.get("spectrum").and_then(|s| s.as_str()) {
         Some(s) if s.eq_ignore_ascii_case("dryden") => Spectrum::Dryden,
         Some(s) if s.eq_ignore_ascii_case("von_karman") => Spectrum::VonKarman,
         Some(s) if s.eq_ignore_ascii_case("kaimal") => Spectrum::Kaimal,
-        other => return Err(format!("unknown spectrum {other:?}")),
+        other => return Err(ErrorKind::input(format!("unknown spectrum {other:?}"))),
     };
-    let n = num(input, "n_harmonics")?;
+    let n = num("n_harmonics")?;
     let p = TurbulenceParams {
-        mean_speed_m_s: num(input, "mean_speed_m_s")?,
+        mean_speed_m_s: num("mean_speed_m_s")?,
         spectrum,
-        intensity: num(input, "intensity")?,
-        length_scale_m: num(input, "length_scale_m")?,
-        f_min_hz: num(input, "f_min_hz")?,
-        f_max_hz: num(input, "f_max_hz")?,
+        intensity: num("intensity")?,
+        length_scale_m: num("length_scale_m")?,
+        f_min_hz: num("f_min_hz")?,
+        f_max_hz: num("f_max_hz")?,
         n_harmonics: if n >= 0.0 { n as usize } else { 0 },
         seed: 0,
-        amplitude_rule: crate::turbulence::AmplitudeRule::Sampled,
+        amplitude_rule: AmplitudeRule::Sampled,
     };
-    let t = Turbulence::new(p).map_err(|e| e.to_string())?;
+    let t = Turbulence::new(p)?;
     let a = t.amplitudes();
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     for k in [1usize, 10, 100] {
         if let Some(x) = a.get(k - 1) {
             out.insert(format!("a_{k}"), *x);

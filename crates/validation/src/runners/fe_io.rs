@@ -1,5 +1,3 @@
-//! Validation-case runners of fe-io (cases in `validation/cases/fe-io-*`).
-//!
 //! Runner `fe-io/section-mass`: read `model.inp` of the case directory and
 //! return what the reader understood, as numbers a hand calculation can
 //! check: `n_nodes`, `n_elements`, `constrained_dofs`, `requested_modes`,
@@ -7,20 +5,9 @@
 //! from the section shape: πr², π(r² − (r − t)²), a·b, or the general A),
 //! `shell_mass_kg` (Σ ρ t A with A = ½ |d₁ × d₂| from the corner diagonals,
 //! exact for flat straight-sided quadrilaterals).
-
-use std::collections::BTreeMap;
-use std::path::Path;
-
 use fe_core::mesh::{BeamShape, Mesh, Section};
 
-/// Run the fe-io runner `runner` on `case_dir`; `None` when the runner is not fe-io's.
-pub fn run(runner: &str, case_dir: &Path) -> Option<Result<BTreeMap<String, f64>, String>> {
-    match runner {
-        "fe-io/section-mass" => Some(section_mass(case_dir)),
-        r if r.starts_with("fe-io/") => Some(Err(format!("unknown fe-io runner {r}"))),
-        _ => None,
-    }
-}
+use crate::{CaseContext, ErrorKind, Quantities};
 
 /// Cross-section area (m²) of a beam shape.
 fn area(shape: &BeamShape) -> f64 {
@@ -39,10 +26,10 @@ fn area(shape: &BeamShape) -> f64 {
     }
 }
 
-fn xyz(mesh: &Mesh, id: u64) -> Result<[f64; 3], String> {
+fn xyz(mesh: &Mesh, id: u64) -> Result<[f64; 3], ErrorKind> {
     mesh.node_index(id)
         .map(|i| mesh.nodes[i].xyz)
-        .ok_or_else(|| format!("node {id} missing"))
+        .ok_or_else(|| ErrorKind::input(format!("node {id} missing")))
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -53,25 +40,25 @@ fn norm(a: [f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
-fn section_mass(case_dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let r = crate::read_inp(case_dir.join("model.inp")).map_err(|e| e.to_string())?;
+pub(crate) fn section_mass(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let r = fe_io::read_inp(ctx.file("model.inp"))?;
     let m = &r.mesh;
     let (mut length, mut beam_mass, mut shell_mass) = (0.0, 0.0, 0.0);
     for b in &m.blocks {
         for (id, conn) in b.ids.iter().zip(&b.connectivity) {
             let s = m
                 .section_of(*id, b)
-                .ok_or_else(|| format!("element {id} has no section"))?;
+                .ok_or_else(|| ErrorKind::input(format!("element {id} has no section")))?;
             let rho = m
                 .materials
                 .get(s.material())
                 .map(|mat| mat.density)
-                .ok_or_else(|| format!("material {} missing", s.material()))?;
+                .ok_or_else(|| ErrorKind::input(format!("material {} missing", s.material())))?;
             match s {
                 Section::Beam { shape, .. } => {
                     let (first, last) = match (conn.first(), conn.last()) {
                         (Some(a), Some(b)) => (*a, *b),
-                        _ => return Err(format!("element {id} without nodes")),
+                        _ => return Err(ErrorKind::input(format!("element {id} without nodes"))),
                     };
                     let l = norm(sub(xyz(m, last)?, xyz(m, first)?));
                     length += l;
@@ -94,7 +81,7 @@ fn section_mass(case_dir: &Path) -> Result<BTreeMap<String, f64>, String> {
             }
         }
     }
-    let mut out = BTreeMap::new();
+    let mut out = Quantities::new();
     out.insert("n_nodes".into(), m.nodes.len() as f64);
     out.insert("n_elements".into(), m.n_elements() as f64);
     out.insert(
@@ -109,15 +96,4 @@ fn section_mass(case_dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     out.insert("beam_mass_kg".into(), beam_mass);
     out.insert("shell_mass_kg".into(), shell_mass);
     Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn foreign_runners_are_not_ours() {
-        assert!(run("gear-mesh/x", Path::new(".")).is_none());
-        assert!(run("fe-io/nope", Path::new(".")).unwrap().is_err());
-    }
 }

@@ -1,8 +1,7 @@
-//! Runs every `validation/cases/gear-mesh-*/case.toml` through
-//! `gear_mesh::validation::run` and asserts its checks, and compares the
-//! built-in sample with `validation/reference/paper_tables.toml`.
+//! Compares the built-in sample with `validation/reference/paper_tables.toml`
+//! (the `gear-mesh-*` validation cases run in `crates/validation`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use gear_mesh::paper::{PAIR_NAMES, paper_gearbox};
 use gear_mesh::{Hand, MeshStiffness};
@@ -18,78 +17,6 @@ fn num(v: &toml::Value) -> f64 {
     v.as_float()
         .or_else(|| v.as_integer().map(|i| i as f64))
         .unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn case_dirs() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("cases"))
-        .expect("validation/cases")
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("gear-mesh-"))
-        })
-        .collect();
-    v.sort();
-    v
-}
-
-#[test]
-fn all_gear_mesh_cases_pass() {
-    let dirs = case_dirs();
-    assert!(
-        dirs.len() >= 6,
-        "expected the gear-mesh cases, found {dirs:?}"
-    );
-    let mut failures = Vec::new();
-    let mut n_checks = 0;
-    for dir in dirs {
-        let case = read_toml(&dir.join("case.toml"));
-        let runner = case["runner"].as_str().expect("runner");
-        let out = gear_mesh::validation::run(runner, &dir)
-            .expect("runner belongs to gear-mesh")
-            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-        let checks = case["check"].as_array().expect("[[check]]");
-        for c in checks {
-            let q = c["quantity"].as_str().expect("quantity");
-            let r = num(&c["reference"]);
-            let tol = num(&c["tolerance"]);
-            let rel = c.get("relative").and_then(|v| v.as_bool()).unwrap_or(false);
-            let Some(&got) = out.get(q) else {
-                failures.push(format!("{}: quantity {q} not produced", dir.display()));
-                continue;
-            };
-            let err = if rel {
-                (got - r).abs() / r.abs()
-            } else {
-                (got - r).abs()
-            };
-            n_checks += 1;
-            if err.is_nan() || err > tol {
-                failures.push(format!(
-                    "{}: {q} = {got} vs {r} (error {err:.3e} > {tol:.1e}{})",
-                    dir.file_name().and_then(|n| n.to_str()).unwrap_or("?"),
-                    if rel { " rel" } else { "" }
-                ));
-            }
-        }
-    }
-    assert!(
-        failures.is_empty(),
-        "{} of {n_checks} checks failed:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
-}
-
-#[test]
-fn other_runners_are_not_ours() {
-    assert!(gear_mesh::validation::run("fe-beam/cantilever", Path::new(".")).is_none());
-    assert!(matches!(
-        gear_mesh::validation::run("gear-mesh/nope", Path::new(".")),
-        Some(Err(_))
-    ));
 }
 
 #[test]
@@ -174,14 +101,4 @@ fn mesh_frequencies_against_paper_tables() {
         assert!((lo[i] - num(&r[0])).abs() < 0.01, "{key} lo {}", lo[i]);
         assert!((hi[i] - num(&r[1])).abs() < 0.01, "{key} hi {}", hi[i]);
     }
-}
-
-#[test]
-fn cases_pass_through_fe_core_checker() {
-    // the same evaluation `cargo xtask validate` performs
-    use fe_core::test_support::cases;
-    let dir = cases::cases_dir(env!("CARGO_MANIFEST_DIR"));
-    let failures =
-        cases::check_all(&dir, "gear-mesh", gear_mesh::validation::run).expect("cases found");
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

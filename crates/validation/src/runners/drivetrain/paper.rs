@@ -1,4 +1,4 @@
-//! Validation runner `drivetrain/paper-1p5mw`: the built-in 1.5 MW drive
+//! Runner `drivetrain/paper-1p5mw`: the built-in 1.5 MW drive
 //! train against the paper (Table 2, Fig. 7) and the reduced model against
 //! the full FE model.
 //!
@@ -20,13 +20,13 @@
 //!   over the largest full-model response of the same kind (translation,
 //!   rotation);
 //! * `dofs_reduced`, `dofs_full`.
-use std::collections::BTreeMap;
-use std::path::Path;
 
-use crate::config::LoadedConfig;
-use crate::modal::{modal, reduced_full_agreement};
-use crate::model::{Drivetrain, ModelKind};
-use crate::simulate::{ExcitationSet, SimOptions, simulate};
+use drivetrain::config::LoadedConfig;
+use drivetrain::modal::{modal, reduced_full_agreement};
+use drivetrain::model::{Drivetrain, ModelKind};
+use drivetrain::simulate::{ExcitationSet, SimOptions, simulate};
+
+use crate::{CaseContext, ErrorKind, Quantities};
 
 #[derive(serde::Deserialize)]
 struct Input {
@@ -39,12 +39,13 @@ struct Input {
 /// factorization per model.
 fn base_static_deviation(
     dt: &Drivetrain,
-    red: &crate::model::LinearModel,
-    full: &crate::model::LinearModel,
+    red: &drivetrain::model::LinearModel,
+    full: &drivetrain::model::LinearModel,
     j: usize,
-) -> Result<f64, crate::error::DrivetrainError> {
-    let solve =
-        |m: &crate::model::LinearModel| fe_core::linalg::static_solve(&m.k, &m.mass_influence[j]);
+) -> Result<f64, drivetrain::DrivetrainError> {
+    let solve = |m: &drivetrain::model::LinearModel| {
+        fe_core::linalg::static_solve(&m.k, &m.mass_influence[j])
+    };
     let (ur, uf) = (solve(red)?, solve(full)?);
     let mut pairs: Vec<(usize, f64, f64)> = Vec::new();
     for nn in dt.named.iter().filter(|n| n.gear) {
@@ -67,17 +68,16 @@ fn base_static_deviation(
     Ok(dev)
 }
 
-/// Run the case in `dir`.
-pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let inp: Input = crate::validation::case_section(dir, "input")?;
-    let e = |e: crate::error::DrivetrainError| e.to_string();
-    let cfg = LoadedConfig::builtin().map_err(e)?;
-    let dt = Drivetrain::build(&cfg).map_err(e)?;
-    let red = dt.model(ModelKind::Reduced).map_err(e)?;
-    let full = dt.model(ModelKind::Full).map_err(e)?;
-    let mr = modal(&red, 12).map_err(e)?;
-    let a = reduced_full_agreement(&red, &full, 12).map_err(e)?;
-    let mut out = BTreeMap::new();
+/// Run the case of `ctx`.
+pub(crate) fn run(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
+    let inp: Input = ctx.section("input")?;
+    let cfg = LoadedConfig::builtin()?;
+    let dt = Drivetrain::build(&cfg)?;
+    let red = dt.model(ModelKind::Reduced)?;
+    let full = dt.model(ModelKind::Full)?;
+    let mr = modal(&red, 12)?;
+    let a = reduced_full_agreement(&red, &full, 12)?;
+    let mut out = Quantities::new();
     for (i, f) in mr.frequencies_hz.iter().enumerate() {
         out.insert(format!("fn{}_hz", i + 1), *f);
     }
@@ -86,17 +86,17 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
     out.insert("reduced_vs_full_pairs".into(), a.pairs as f64);
     out.insert("min_mac".into(), a.min_mac);
     for (name, j) in [("heave", 1usize), ("pitch", 3)] {
-        let dev = base_static_deviation(&dt, &red, &full, j).map_err(e)?;
+        let dev = base_static_deviation(&dt, &red, &full, j)?;
         out.insert(format!("base_static_max_dev_{name}"), dev);
     }
     out.insert("dofs_reduced".into(), red.n() as f64);
     out.insert("dofs_full".into(), full.n() as f64);
     // TVMS spectrum (reduced)
-    let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms").map_err(e)?);
+    let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms")?);
     o.duration_s = inp.tvms_duration_s;
     o.skip_s = 0.25 * o.duration_s;
-    let r = simulate(&dt, &red, &o, &mut |_| {}).map_err(e)?;
-    let sp = crate::output::channel_spectrum(&r, "gear4.theta_z", o.skip_s).map_err(e)?;
+    let r = simulate(&dt, &red, &o, &mut |_| {})?;
+    let sp = drivetrain::output::channel_spectrum(&r, "gear4.theta_z", o.skip_s)?;
     let fm = dt.gearbox.mesh_frequencies_hz(o.rpm);
     let mut best = (0.0, 0.0);
     for base in fm {
@@ -110,8 +110,7 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         }
     }
     out.insert("tvms_strongest_mesh_line_hz".into(), best.0);
-    if let Some(pd) = crate::validation::plot_dir() {
-        std::fs::create_dir_all(pd).map_err(|x| x.to_string())?;
+    if let Some(pd) = ctx.plot_folder()? {
         let pts: Vec<(f64, f64)> = sp
             .frequencies_hz
             .iter()
@@ -127,20 +126,19 @@ pub fn run(dir: &Path) -> Result<BTreeMap<String, f64>, String> {
         )
         .series("gear4.theta_z", pts)
         .log_y(true)
-        .write(&pd.join("spectrum_tvms.png"))
-        .map_err(|x| x.to_string())?;
+        .write(&pd.join("spectrum_tvms.png"))?;
     }
     // reduced against full, short TVMS run
     let mut o2 = o.clone();
     o2.duration_s = inp.full_duration_s;
     o2.skip_s = inp.full_skip_s;
-    let amp = |m: &crate::model::LinearModel| -> Result<f64, String> {
-        let r = simulate(&dt, m, &o2, &mut |_| {}).map_err(e)?;
-        let (s, _) = crate::output::summaries(&r, o2.skip_s).map_err(e)?;
+    let amp = |m: &drivetrain::model::LinearModel| -> Result<f64, ErrorKind> {
+        let r = simulate(&dt, m, &o2, &mut |_| {})?;
+        let (s, _) = drivetrain::output::summaries(&r, o2.skip_s)?;
         s.iter()
             .find(|c| c.name == "gear4.theta_z")
             .map(|c| c.summary.amplitude)
-            .ok_or_else(|| "no gear4.theta_z channel".to_string())
+            .ok_or_else(|| ErrorKind::result("no gear4.theta_z channel"))
     };
     let ar = amp(&red)?;
     let af = amp(&full)?;

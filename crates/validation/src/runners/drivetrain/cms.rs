@@ -12,7 +12,7 @@
 //! * `drivetrain/cms-beam-frame`: a 3-D frame of fe-beam Timoshenko beams,
 //!   column bases clamped, interface = the four top corners.
 //!
-//! Each returns the quantities of [`super::super::cms::study_quantities`]
+//! Each returns the quantities of `study_quantities` of the `cms/…` runners
 //! (full-versus-reduced frequencies, monotone convergence from above,
 //! static interface exactness, recovery).
 use std::collections::BTreeMap;
@@ -24,7 +24,7 @@ use fe_core::{Assembler, DofMap, Element, MatrixKind};
 
 use drivetrain::fe_model::FeModel;
 
-use super::super::cms::study_quantities;
+use crate::runners::cms::study_quantities;
 use crate::{CaseContext, ErrorKind, Quantities};
 
 type Out = Result<Quantities, ErrorKind>;

@@ -247,6 +247,7 @@ fn report_text(
     ));
     s.push_str(&report::kind_summary(outcomes));
     s.push_str(&report::paper_report(values, &tables, &factors, plots));
+    s.push_str(&report::lifetime_report(values));
     s.push_str(&audit);
     s.push_str("\n\n---\n\n# Cases\n\n");
     s.push_str(cases_md);

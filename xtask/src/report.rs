@@ -329,6 +329,54 @@ pub fn calibration_factors(description: &str) -> Vec<(String, f64)> {
         .unwrap_or_default()
 }
 
+/// The design-output section: the life damage of every gear flank, tooth
+/// root and bearing and the bearings' L10 from the case
+/// `drivetrain-lifetime` (its notes list the assumptions), and the mesh
+/// load factor of stage 1. Empty when the case did not run.
+pub fn lifetime_report(v: &Values) -> String {
+    let Some(q) = v.get("drivetrain-lifetime") else {
+        return String::new();
+    };
+    let get = |k: &str| q.get(k).copied();
+    let mut s = String::from(
+        "# Design outputs: gear damage and bearing life (li2019)
+
+",
+    );
+    s.push_str(&format!(
+        "A lifetime set of {} cases (case `drivetrain-lifetime`, whose notes list the set and every assumption: materials, factors, bearing ratings, what the model leaves out), operating {} of the design life. The mean tangential force of the stage-1 sun–planet meshes is {} of the sun's torque balance (checked); the largest planet carries {} of the mean (the mesh load factor K_γ). Damage over the design life (Palmgren–Miner; 1 = failure):\n\n",
+        get("lifetime_cases").map_or("(not run)".into(), |x| format!("{x:.0}")),
+        get("operating_fraction").map_or("(not run)".into(), |x| format!("{:.1} %", 100.0 * x)),
+        f(get("sun_planet_ft_over_torque_balance")),
+        f(get("k_gamma_stage1")),
+    ));
+    s.push_str("| component | kind | damage |\n|---|---|---|\n");
+    for (k, d) in q {
+        let Some(rest) = k.strip_prefix("life_") else {
+            continue;
+        };
+        let (kind, comp) = rest.split_once('_').unwrap_or(("", rest));
+        s.push_str(&format!(
+            "| {} | {kind} | {} |\n",
+            comp.replace('_', " "),
+            fmt_num(*d)
+        ));
+    }
+    s.push_str("\n| bearing | P_eq (N) | L10 (h) |\n|---|---|---|\n");
+    for (k, l10) in q {
+        let Some(name) = k.strip_prefix("l10h_") else {
+            continue;
+        };
+        s.push_str(&format!(
+            "| {name} | {} | {} |\n",
+            f(get(&format!("p_eq_n_{name}"))),
+            fmt_num(*l10)
+        ));
+    }
+    s.push('\n');
+    s
+}
+
 /// The paper-comparison section of the report: for every table and figure
 /// of Li et al. (2019) our value beside the paper's, the error and the
 /// explanation where they differ, every stated result computed from `v`.

@@ -54,6 +54,7 @@ pub(crate) const ALL: &[Runner] = &[
     runner!("drivetrain/paper-1p5mw", drivetrain::paper::run),
     runner!("drivetrain/paper-studies", drivetrain::studies::run),
     runner!("drivetrain/builtin", drivetrain::builtin::run),
+    runner!("drivetrain/lifetime", drivetrain::lifetime::run_case),
     runner!("drivetrain/cms-clamped-rim", drivetrain::cms::rim),
     runner!("drivetrain/cms-carrier", drivetrain::cms::carrier),
     runner!("drivetrain/cms-beam-frame", drivetrain::cms::beam_frame),

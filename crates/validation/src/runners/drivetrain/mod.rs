@@ -5,6 +5,8 @@
 //!   returns `f1_hz … fN_hz` of the FE model.
 //! * `drivetrain/builtin`: a built-in turbine's kinematics, reduction
 //!   accuracy and torsional modes ([`builtin`]).
+//! * `drivetrain/lifetime`: the design outputs of li2019 — mesh forces
+//!   against the torque balance and a lifetime set ([`lifetime`]).
 //! * `drivetrain/shaft-modes`: the same for a shaft along global x, with
 //!   each mode classified by where its kinetic energy lies (ux: axial, θx:
 //!   torsion, the rest: bending); returns `axial{k}_hz`, `torsion{k}_hz`
@@ -18,6 +20,7 @@ use crate::{CaseContext, ErrorKind, Quantities};
 
 pub(crate) mod builtin;
 pub(crate) mod cms;
+pub(crate) mod lifetime;
 pub(crate) mod paper;
 pub(crate) mod studies;
 

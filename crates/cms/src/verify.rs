@@ -5,6 +5,7 @@
 //! runners and by `drivetrain`'s `drivetrain/cms-…` runners (shell and beam
 //! components), so both apply the same checks.
 
+use fe_core::linalg::norm;
 use fe_core::linalg::static_solve;
 use fe_core::modal::{ModalOptions, solve_modes};
 use fe_core::{CscMatrix, Substructure};
@@ -30,10 +31,6 @@ pub struct Study {
     pub recovery_error: f64,
     /// Reduced size at the last mode count.
     pub n_reduced: usize,
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 fn keep(n: usize, fixed: &[usize]) -> Vec<usize> {

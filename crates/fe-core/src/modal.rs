@@ -34,6 +34,8 @@
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
+use crate::linalg::{dot, norm};
+
 use crate::error::{CoreError, Result};
 use crate::linalg::SparseCholesky;
 use crate::rng::SplitMix64;
@@ -194,12 +196,10 @@ pub fn solve_modes(k: &CscMatrix, m: &CscMatrix, opts: &ModalOptions) -> Result<
         });
     }
     if let Some(i) = m.diag().iter().position(|&d| !(d > 0.0)) {
-        return Err(CoreError::NotPositiveDefinite {
-            what: "the mass matrix",
-            detail: format!(
-                ": diagonal entry {i} is {} (massless DOFs are not supported: give them inertia or condense them out)",
-                m.get(i, i)
-            ),
+        return Err(CoreError::MasslessDof {
+            dof: format!("free DOF {i}"),
+            index: i,
+            value: m.get(i, i),
         });
     }
     for (what, a) in [("K", k), ("M", m)] {
@@ -356,27 +356,6 @@ pub fn dense_modes(
             ..Default::default()
         },
     })
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    // four accumulators: vectorises and reduces round-off drift
-    let mut s = [0.0f64; 4];
-    let chunks = a.len() / 4;
-    for c in 0..chunks {
-        for l in 0..4 {
-            s[l] += a[4 * c + l] * b[4 * c + l];
-        }
-    }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for i in 4 * chunks..a.len() {
-        t += a[i] * b[i];
-    }
-    t
-}
-
-fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 /// Column blocks stored contiguously (column-major `n × cols`), so that

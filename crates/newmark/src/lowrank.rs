@@ -23,6 +23,7 @@
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatMut, MatRef, Side};
 use fe_core::integrator::{ImplicitCoefficients, SecondOrderSystem};
+use fe_core::linalg::dot;
 use fe_core::{CoreError, CscMatrix, Result as CoreResult};
 
 use crate::dense::SolveStats;
@@ -141,26 +142,6 @@ impl RankOneTerm {
         self.axpy(1.0, &mut d);
         d
     }
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    // four accumulators so the compiler can vectorise
-    let mut s = [0.0f64; 4];
-    let ca = a.chunks_exact(4);
-    let cb = b.chunks_exact(4);
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        s[0] += x[0] * y[0];
-        s[1] += x[1] * y[1];
-        s[2] += x[2] * y[2];
-        s[3] += x[3] * y[3];
-    }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        t += x * y;
-    }
-    t
 }
 
 #[inline]

@@ -6,6 +6,7 @@
 //! `shell_mass_kg` (Σ ρ t A with A = ½ |d₁ × d₂| from the corner diagonals,
 //! exact for flat straight-sided quadrilaterals).
 use fe_core::mesh::{BeamShape, Mesh, Section};
+use fe_core::vec3::{cross, norm, sub};
 
 use crate::{CaseContext, ErrorKind, Quantities};
 
@@ -30,14 +31,6 @@ fn xyz(mesh: &Mesh, id: u64) -> Result<[f64; 3], ErrorKind> {
     mesh.node_index(id)
         .map(|i| mesh.nodes[i].xyz)
         .ok_or_else(|| ErrorKind::input(format!("node {id} missing")))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 pub(crate) fn section_mass(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
@@ -71,12 +64,7 @@ pub(crate) fn section_mass(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
                         .collect::<Result<_, _>>()?;
                     let d1 = sub(c[2], c[0]);
                     let d2 = sub(c[3], c[1]);
-                    let cross = [
-                        d1[1] * d2[2] - d1[2] * d2[1],
-                        d1[2] * d2[0] - d1[0] * d2[2],
-                        d1[0] * d2[1] - d1[1] * d2[0],
-                    ];
-                    shell_mass += rho * thickness * 0.5 * norm(cross);
+                    shell_mass += rho * thickness * 0.5 * norm(cross(d1, d2));
                 }
             }
         }

@@ -119,6 +119,7 @@ impl FeModel {
     /// The lowest `modes` eigenpairs.
     pub fn modal(&self, modes: usize) -> Result<ModalResult, DrivetrainError> {
         let (k, m) = self.assemble()?;
-        Ok(solve_modes(&k, &m, &ModalOptions::with_modes(modes))?)
+        Ok(solve_modes(&k, &m, &ModalOptions::with_modes(modes))
+            .map_err(|e| self.dofs.name_dofs(e))?)
     }
 }

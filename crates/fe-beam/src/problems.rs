@@ -77,7 +77,8 @@ pub fn shaft_frequencies(
     let asm = Assembler::new(&dofs, &elems)?;
     let k = asm.assemble(&elems, MatrixKind::Stiffness)?;
     let m = asm.assemble(&elems, MatrixKind::Mass)?;
-    let res = solve_modes(&k, &m, &ModalOptions::with_modes(modes))?;
+    let res =
+        solve_modes(&k, &m, &ModalOptions::with_modes(modes)).map_err(|e| dofs.name_dofs(e))?;
     Ok(res.frequencies_hz())
 }
 

@@ -377,6 +377,22 @@ impl DofMap {
             .map(|&g| NodeDof::of_global(g))
     }
 
+    /// `e` with the free DOF it names by index named by node and DOF
+    /// (`node 12 θz`), for errors of the matrix-level solvers
+    /// ([`CoreError::MasslessDof`]); other errors unchanged.
+    pub fn name_dofs(&self, e: CoreError) -> CoreError {
+        match e {
+            CoreError::MasslessDof { index, value, .. } => CoreError::MasslessDof {
+                dof: self
+                    .describe_free(index)
+                    .map_or(format!("free DOF {index}"), |d| d.to_string()),
+                index,
+                value,
+            },
+            other => other,
+        }
+    }
+
     /// Number of DOFs tied by rigid links.
     pub fn n_tied(&self) -> usize {
         self.links.len()
@@ -432,6 +448,25 @@ impl DofMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_massless_dof_is_named_by_node_and_dof() {
+        let mut m = DofMap::new(2);
+        m.fix_node(0).unwrap();
+        m.renumber();
+        // free DOF 5 is node 1 θz
+        let mut mass = vec![1.0; 6];
+        mass[5] = 0.0;
+        let (k, mm) = (
+            crate::CscMatrix::diagonal(&[1.0; 6]),
+            crate::CscMatrix::diagonal(&mass),
+        );
+        let e = crate::modal::solve_modes(&k, &mm, &crate::modal::ModalOptions::with_modes(2))
+            .unwrap_err();
+        assert!(e.to_string().starts_with("free DOF 5 has no mass"), "{e}");
+        let named = m.name_dofs(e).to_string();
+        assert!(named.starts_with("node 1 θz has no mass"), "{named}");
+    }
 
     #[test]
     fn numbering_skips_fixed() {

@@ -51,6 +51,20 @@ pub enum CoreError {
         /// Additional detail, such as the shift used.
         detail: String,
     },
+    /// A free DOF has no mass (a zero or negative mass diagonal); `dof` is
+    /// `free DOF <index>` from the matrix-level solver and `node 12 θz`
+    /// once a [`crate::DofMap`] names it ([`crate::DofMap::name_dofs`]).
+    #[error(
+        "{dof} has no mass (mass diagonal {value}): massless DOFs are not supported, give them inertia or condense them out"
+    )]
+    MasslessDof {
+        /// The DOF, by name where known.
+        dof: String,
+        /// Its free index.
+        index: usize,
+        /// Its mass diagonal entry.
+        value: f64,
+    },
     /// The model has no free DOFs left after constraints.
     #[error("the model has no free degrees of freedom")]
     NoFreeDofs,

@@ -266,7 +266,7 @@ pub fn modal_analysis(
     let asm = assemble(&elements, &dofs, threads)?;
     let t1 = Instant::now();
     let opts = fe_core::modal::ModalOptions::with_modes(modes);
-    let res = fe_core::modal::solve_modes(&asm.k, &asm.m, &opts)?;
+    let res = fe_core::modal::solve_modes(&asm.k, &asm.m, &opts).map_err(|e| dofs.name_dofs(e))?;
     let t_solve = t1.elapsed().as_secs_f64();
     Ok(ModalRun {
         frequencies_hz: res.frequencies_hz(),

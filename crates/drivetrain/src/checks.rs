@@ -357,9 +357,12 @@ fn spring_ok(what: &str, k: &[f64; 6], c: &[f64; 6]) -> Check {
 
 impl SpringConfig {
     /// The planet bearing: bounded values, radial stiffness > 0 (else the
-    /// planets float).
+    /// planets float), the rating.
     pub fn validate(&self, what: &str) -> Check {
         spring_ok(what, &self.stiffness, &self.damping)?;
+        if let Some(r) = &self.rating {
+            r.validate(&format!("{what}.rating"))?;
+        }
         for i in 0..2 {
             positive(
                 &format!("{what}.stiffness[{i}]"),

@@ -424,7 +424,7 @@ impl FatigueConfig {
     }
 }
 
-/// A diagonal spring-damper.
+/// A diagonal spring-damper (the planet bearing, in the planet's frame).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpringConfig {
@@ -433,6 +433,11 @@ pub struct SpringConfig {
     /// Diagonal damping.
     #[serde(default)]
     pub damping: [f64; 6],
+    /// Catalogue rating for the ISO 281 life of every planet's bearing
+    /// (none: no life is computed); it turns at the planet's speed relative
+    /// to the carrier.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rating: Option<BearingRatingConfig>,
 }
 
 /// Generated carrier geometry.

@@ -15,9 +15,11 @@
 //!   tooth of gear i is loaded `f_mesh / z_i` times per second by this
 //!   mesh.
 //!
-//! Per bearing with a `rating`: the ISO 281 equivalent load of the force
-//! history (radial = resultant of x and y, axial = z), its revolutions at
-//! the speed of the shaft or carrier it supports, L10 and the run's damage.
+//! Per bearing with a `rating` (the `[[bearings]]` and the planet
+//! bearings): the ISO 281 equivalent load of the force history (radial =
+//! resultant of x and y, axial = z), its revolutions at the speed of the
+//! shaft or carrier it supports (a planet bearing: the planet's speed
+//! relative to the carrier), L10 and the run's damage.
 //!
 //! Cost: O(samples × (meshes + bearings)).
 use std::collections::BTreeMap;
@@ -32,7 +34,7 @@ use crate::config::{
     BearingRatingConfig, FatigueConfig, GearConfig, ModelConfig, RollingElementConfig, StageConfig,
 };
 use crate::error::DrivetrainError;
-use crate::model::{BearingInfo, Drivetrain, MeshInfo, MeshPair};
+use crate::model::{BearingInfo, BearingSpeed, Drivetrain, MeshInfo, MeshPair};
 use crate::simulate::{SimOptions, SimResult};
 
 type Res<T> = Result<T, DrivetrainError>;
@@ -160,10 +162,10 @@ pub fn evaluate(dt: &Drivetrain, r: &SimResult, o: &SimOptions) -> Res<RunFatigu
     let speeds = dt.gearbox.member_speeds_rpm(o.rpm);
     let mut bearings = Vec::new();
     let mut unrated = Vec::new();
-    for (b, bc) in dt.bearings.iter().zip(&dt.config.bearings) {
-        match &bc.rating {
+    for b in &dt.bearings {
+        match &b.rating {
             Some(rating) => {
-                let rpm = bearing_speed_rpm(dt, b, &speeds, o.rpm);
+                let rpm = bearing_speed_rpm(dt, b, &speeds, o.rpm, &f_mesh);
                 bearings.push(bearing_fatigue(r, b, rating, rpm, k0)?);
             }
             None => unrated.push(b.name.clone()),
@@ -366,18 +368,25 @@ fn load_table(
     })
 }
 
-/// Speed (rpm, magnitude) of what a bearing supports: its shaft, or the
-/// carrier of `<stage>.carrier`.
+/// Speed (rpm, magnitude) of a bearing: its shaft's, the carrier's of
+/// `<stage>.carrier`, or a planet's relative to its carrier,
+/// `60 f_mesh / z_planet`.
 fn bearing_speed_rpm(
     dt: &Drivetrain,
     b: &BearingInfo,
     member_rpm: &BTreeMap<String, f64>,
     rotor_rpm: f64,
+    f_mesh: &[f64],
 ) -> f64 {
-    let shaft = dt.config.shafts.iter().position(|s| s.name == b.at);
-    match shaft {
-        Some(i) => (dt.gearbox.train.body_speed[i] * rotor_rpm).abs(),
-        None => member_rpm.get(&b.at).copied().unwrap_or(0.0).abs(),
+    match &b.speed {
+        BearingSpeed::Body(at) => match dt.config.shafts.iter().position(|s| s.name == *at) {
+            Some(i) => (dt.gearbox.train.body_speed[i] * rotor_rpm).abs(),
+            None => member_rpm.get(at).copied().unwrap_or(0.0).abs(),
+        },
+        BearingSpeed::PlanetRelative {
+            stage,
+            planet_teeth,
+        } => 60.0 * f_mesh.get(*stage).copied().unwrap_or(0.0) / f64::from((*planet_teeth).max(1)),
     }
 }
 

@@ -526,10 +526,16 @@ fn output_channels(dt: &Drivetrain, model: &LinearModel) -> (Vec<String>, Vec<Ou
     }
     for b in &dt.bearings {
         for (r, axis) in ["x", "y", "z"].iter().enumerate() {
-            let w: Vec<(usize, f64)> = (0..6)
-                .filter(|&d| b.stiffness[r][d] != 0.0)
-                .filter_map(|d| model.coordinate(b.node, d).map(|i| (i, b.stiffness[r][d])))
-                .collect();
+            // F = K (u(node) − u(other)): weights of both nodes' coordinates
+            let mut w: Vec<(usize, f64)> = Vec::new();
+            let ends = [(Some(b.node), 1.0), (b.other, -1.0)];
+            for (node, sign) in ends.iter().filter_map(|&(n, s)| n.map(|n| (n, s))) {
+                for d in (0..6).filter(|&d| b.stiffness[r][d] != 0.0) {
+                    if let Some(i) = model.coordinate(node, d) {
+                        w.push((i, sign * b.stiffness[r][d]));
+                    }
+                }
+            }
             names.push(format!("bearing.{}.force_{axis}", b.name));
             outs.push(Output { w, mesh: None });
         }

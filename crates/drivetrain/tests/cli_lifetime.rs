@@ -218,10 +218,22 @@ fn simulate_writes_the_fatigue_outputs() {
         assert!(m["max_contact_stress_mpa"][0].as_f64().unwrap() > 100.0);
     }
     let bearings = f["bearings"].as_array().unwrap();
-    assert_eq!(bearings.len(), 9);
+    assert_eq!(bearings.len(), 12, "9 [[bearings]] and 3 planet bearings");
     for b in bearings {
         assert!(b["l10_h"].as_f64().unwrap() > 0.0, "{b}");
     }
+    // a planet bearing carries the sun and ring mesh forces: about twice a
+    // mesh's tangential force, at the planet's speed relative to the carrier
+    let planet = bearings
+        .iter()
+        .find(|b| b["name"] == "stage1.planet1")
+        .unwrap();
+    let mesh_ft = meshes[0]["mean_tangential_force_n"].as_f64().unwrap();
+    let p = planet["equivalent_load_n"].as_f64().unwrap();
+    assert!(
+        (p / (2.0 * mesh_ft) - 1.0).abs() < 0.1,
+        "{p} vs 2 x {mesh_ft}"
+    );
     let header = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = header.lines().next().unwrap();
     assert!(

@@ -17,7 +17,10 @@ use gear_mesh::{MeshStiffness, PlanetaryNodes, PlanetaryParams, RingModel};
 use super::components::{
     carrier_mesh, contact_window, make_component, read_mesh, ring_mesh, set_nodes,
 };
-use super::{BearingInfo, Component, ComponentKind, Drivetrain, MeshInfo, MeshPair, Registry, Res};
+use super::{
+    BearingInfo, BearingSpeed, Component, ComponentKind, Drivetrain, MeshInfo, MeshPair, Registry,
+    Res,
+};
 use crate::config::{
     BearingGroup, GearConfig, LoadedConfig, MaterialConfig, ModelConfig, RigidConfig, ShaftConfig,
     StageConfig, TorsionBoundary,
@@ -113,6 +116,7 @@ struct Build<'a> {
     bearing_nodes: Vec<Option<usize>>,
     mesh_info: Vec<MeshInfo>,
     bearing_info: Vec<BearingInfo>,
+    planet_bearings: Vec<BearingInfo>,
 }
 
 impl Drivetrain {
@@ -139,6 +143,7 @@ impl Drivetrain {
             bearing_nodes: vec![None; c.bearings.len()],
             mesh_info: Vec::new(),
             bearing_info: Vec::new(),
+            planet_bearings: Vec::new(),
         };
         let meshes = b.stages()?;
         b.carriers(&meshes)?;
@@ -155,9 +160,11 @@ impl Drivetrain {
             components,
             beams,
             mesh_info,
-            bearing_info,
+            mut bearing_info,
+            planet_bearings,
             ..
         } = b;
+        bearing_info.extend(planet_bearings);
         Ok(Drivetrain {
             config: c.clone(),
             gearbox: gb,
@@ -361,12 +368,24 @@ impl Build<'_> {
                     .require(&format!("{}.planet{}", sc.name, k + 1), "planet bearing")?;
                 let c = pm.planet_centres_m[k];
                 let psi = (c[1] - p.origin_m[1]).atan2(c[0] - p.origin_m[0]);
+                let k_global = planet_frame(diag6(pb.stiffness, scale), psi);
                 self.elements.push(Box::new(SpringDamper::between(
                     pin,
                     planet,
-                    planet_frame(diag6(pb.stiffness, scale), psi),
+                    k_global,
                     Some(planet_frame(diag6(pb.damping, 1.0), psi)),
                 )?));
+                self.planet_bearings.push(BearingInfo {
+                    name: format!("{}.planet{}", sc.name, k + 1),
+                    node: planet,
+                    other: Some(pin),
+                    stiffness: k_global,
+                    speed: BearingSpeed::PlanetRelative {
+                        stage: s,
+                        planet_teeth: sc.planet.as_ref().map_or(0, |g| g.teeth),
+                    },
+                    rating: pb.rating.clone(),
+                });
             }
         }
         Ok(())
@@ -725,8 +744,10 @@ impl Build<'_> {
             self.bearing_info.push(BearingInfo {
                 name: bc.name.clone(),
                 node,
+                other: None,
                 stiffness: k,
-                at: bc.at.clone(),
+                speed: BearingSpeed::Body(bc.at.clone()),
+                rating: bc.rating.clone(),
             });
         }
         Ok(())

@@ -125,21 +125,41 @@ pub enum MeshPair {
     WheelPinion,
 }
 
-/// A bearing of the description as built: its node and its spring to
-/// ground. The force on the bearing (shaft on housing) is
-/// `stiffness · u(node)` in the global frame (N, N·m); the damping force
-/// is not included.
+/// How fast a bearing's rolling elements turn.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BearingSpeed {
+    /// At the speed of a shaft (by name) or a stage member (`stage1.carrier`).
+    Body(String),
+    /// At the planet's speed relative to the carrier of stage `stage`
+    /// (`f_mesh / z_planet`).
+    PlanetRelative {
+        /// Stage index.
+        stage: usize,
+        /// Planet teeth.
+        planet_teeth: u32,
+    },
+}
+
+/// A bearing as built: its node(s) and its spring. The force on the
+/// bearing is `stiffness · (u(node) − u(other))` (`other` absent: ground)
+/// in the global frame (N, N·m); the damping force is not included.
+/// `[[bearings]]` (to ground, in description order) come first, then the
+/// planet bearings of every stage (planet − pin).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BearingInfo {
-    /// Name in the description.
+    /// Name: the description's, or `<stage>.planet<k>`.
     pub name: String,
     /// System node it supports.
     pub node: usize,
-    /// Its 6×6 stiffness after calibration (N/m, N/rad, N·m/rad; DOF
-    /// order ux, uy, uz, θx, θy, θz).
+    /// The other node of a two-node spring (the planet's pin).
+    pub other: Option<usize>,
+    /// Its 6×6 stiffness after calibration, global frame (N/m, N/rad,
+    /// N·m/rad; DOF order ux, uy, uz, θx, θy, θz).
     pub stiffness: [[f64; 6]; 6],
-    /// What it sits on: a shaft name or `<stage>.carrier`.
-    pub at: String,
+    /// How fast it turns.
+    pub speed: BearingSpeed,
+    /// Its catalogue rating, if the description gives one.
+    pub rating: Option<crate::config::BearingRatingConfig>,
 }
 
 /// What a shell component is (for its number of kept modes).

@@ -237,7 +237,7 @@ fn set_cmd(a: &SetArgs) -> Result<()> {
     let one = Estimate::simulate(&size, &cfg.model, ModelKind::Reduced, &o);
     let build = Estimate::build(&size, &cfg.model, ModelKind::Reduced);
     Estimate::parallel(&one, &build, owned, jobs).check()?;
-    let mut s = spec_of("lifetime", a.force);
+    let mut s = drivetrain::output::spec("--out", "lifetime", a.force);
     s.compatible.push("lifetime-merge".into());
     fe_core::output::claim(&a.out, &s)?;
     std::fs::create_dir_all(a.out.join("cases"))?;
@@ -262,10 +262,6 @@ fn set_cmd(a: &SetArgs) -> Result<()> {
     };
     s.manifest(lifetime_outputs(&a.out)).write(&a.out)?;
     report_set(a, &spec, &rep, jobs, result.as_ref())
-}
-
-fn spec_of(command: &str, force: bool) -> fe_core::output::OutputSpec {
-    spec("--out", command, force)
 }
 
 fn report_set(
@@ -324,7 +320,7 @@ fn merge_cmd(m: &MergeArgs) -> Result<()> {
     let cases = collect(&m.dirs)?;
     let r = merge(&cases)?;
     let out = m.out.clone().unwrap_or_else(|| m.dirs[0].clone());
-    let mut s = spec_of("lifetime-merge", m.force);
+    let mut s = spec("--out", "lifetime-merge", m.force);
     s.compatible.push("lifetime".into());
     let mut d = OutputDir::create(&out, s)?;
     d.adopt(lifetime_outputs(&out));

@@ -50,6 +50,13 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
+/// SHA-256 (hex) of the JSON of `v`: the fingerprint of anything a stored
+/// result depends on (a [`RunKey`], or a key with more, such as a lifetime
+/// case's set).
+pub fn fingerprint_of(v: &impl Serialize) -> Result<String, DrivetrainError> {
+    Ok(sha256_hex(json(v)?.as_bytes()))
+}
+
 fn json(v: &impl Serialize) -> Result<String, DrivetrainError> {
     serde_json::to_string(v).map_err(|e| DrivetrainError::Model(format!("fingerprint: {e}")))
 }
@@ -72,7 +79,7 @@ impl RunKey {
 
     /// The fingerprint: SHA-256 (hex) of the key's JSON.
     pub fn fingerprint(&self) -> Result<String, DrivetrainError> {
-        Ok(sha256_hex(json(self)?.as_bytes()))
+        fingerprint_of(self)
     }
 
     /// The fields in which `other` differs, as `name: ours vs theirs`.

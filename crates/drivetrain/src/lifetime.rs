@@ -226,11 +226,7 @@ fn case_options(template: &SimOptions, case: &Case) -> SimOptions {
 
 /// The fingerprint of a case: its run key and the set's bins and life.
 fn case_fingerprint(key: &RunKey, spec: &LifetimeSpec, case: &Case) -> Res<String> {
-    let json = serde_json::to_string(&(key, spec, case))
-        .map_err(|e| DrivetrainError::Model(format!("fingerprint: {e}")))?;
-    let mut k = key.clone();
-    k.description_sha256 = json;
-    k.fingerprint()
+    crate::fingerprint::fingerprint_of(&(key, spec, case))
 }
 
 /// Run (or resume) the cases of `shard` into `dir/cases/` (`jobs` in

@@ -290,7 +290,7 @@ fn mesh_fatigue(
     ];
     Ok(MeshFatigue {
         name: info.name.clone(),
-        gears: mesh_members(c, info),
+        gears: info.gears.clone(),
         del_n,
         del_sums,
         mean_tangential_force_n: mean_of(&f_t),
@@ -310,21 +310,6 @@ fn mesh_fatigue(
         )
         .map_err(&err)?,
     })
-}
-
-/// Member names of a mesh's two gears (`stage1.sun`, `stage1.planet2`).
-fn mesh_members(c: &ModelConfig, info: &MeshInfo) -> [String; 2] {
-    let st = &c.stages[info.stage].name;
-    let planet = info
-        .name
-        .split(['-', '.'])
-        .find(|p| p.starts_with("planet"))
-        .unwrap_or("planet");
-    match info.pair {
-        MeshPair::SunPlanet => [format!("{st}.sun"), format!("{st}.{planet}")],
-        MeshPair::PlanetRing => [format!("{st}.{planet}"), format!("{st}.ring")],
-        MeshPair::WheelPinion => [format!("{st}.wheel"), format!("{st}.pinion")],
-    }
 }
 
 /// DELs for one equivalent cycle per second and the sums Σ n S^m.

@@ -226,7 +226,11 @@ impl Build<'_> {
                     self.mesh_info(
                         &sc.name,
                         &m,
-                        &[(format!("{}.wheel-pinion", sc.name), MeshPair::WheelPinion)],
+                        &[(
+                            format!("{}.wheel-pinion", sc.name),
+                            MeshPair::WheelPinion,
+                            [format!("{}.wheel", sc.name), format!("{}.pinion", sc.name)],
+                        )],
                     );
                     m
                 }
@@ -237,19 +241,25 @@ impl Build<'_> {
         Ok(TrainMeshes::new(built, self.gb.train.member_speed.clone()))
     }
 
-    fn mesh_info(&mut self, stage: &str, m: &StageMeshes, names: &[(String, MeshPair)]) {
+    fn mesh_info(
+        &mut self,
+        stage: &str,
+        m: &StageMeshes,
+        names: &[(String, MeshPair, [String; 2])],
+    ) {
         let stage = self
             .c
             .stages
             .iter()
             .position(|s| s.name == stage)
             .unwrap_or_default();
-        for (e, (name, pair)) in m.elements().iter().zip(names) {
+        for (e, (name, pair, gears)) in m.elements().iter().zip(names) {
             let model = e.stiffness_model();
             self.mesh_info.push(MeshInfo {
                 name: self.reg.display(name),
                 stage,
                 pair: *pair,
+                gears: gears.clone(),
                 element: e.clone(),
                 mean_k: model.mean(),
                 min_max_k: model.min_max(),
@@ -327,10 +337,22 @@ impl Build<'_> {
             self.elements.push(gear_disk(pl, gp)?);
         }
         self.stations.insert(format!("{st}.sun"), (sc.z_m, sun));
-        let mut names: Vec<(String, MeshPair)> = (1..=n)
-            .map(|k| (format!("{st}.sun-planet{k}"), MeshPair::SunPlanet))
+        let mut names: Vec<(String, MeshPair, [String; 2])> = (1..=n)
+            .map(|k| {
+                (
+                    format!("{st}.sun-planet{k}"),
+                    MeshPair::SunPlanet,
+                    [format!("{st}.sun"), format!("{st}.planet{k}")],
+                )
+            })
             .collect();
-        names.extend((1..=n).map(|k| (format!("{st}.planet{k}-ring"), MeshPair::PlanetRing)));
+        names.extend((1..=n).map(|k| {
+            (
+                format!("{st}.planet{k}-ring"),
+                MeshPair::PlanetRing,
+                [format!("{st}.planet{k}"), format!("{st}.ring")],
+            )
+        }));
         self.mesh_info(st, &m, &names);
         Ok(m)
     }

@@ -105,6 +105,9 @@ pub struct MeshInfo {
     pub stage: usize,
     /// Which members of the stage mesh (gear 1 first).
     pub pair: MeshPair,
+    /// Canonical names of the two gears, gear 1 first (`stage1.sun`,
+    /// `stage1.planet2`).
+    pub gears: [String; 2],
     /// The time-varying element (positions set from the angles).
     pub element: MeshElement,
     /// Mean stiffness k̄ (N/m) used in K̄.

@@ -24,6 +24,7 @@ pub mod output;
 pub mod rating;
 pub mod simulate;
 pub mod studies;
+pub mod summary;
 pub mod topology;
 
 pub use error::DrivetrainError;

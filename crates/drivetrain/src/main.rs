@@ -611,24 +611,14 @@ impl SimulateCmd {
         };
         let cfg = LoadedConfig::load(config.as_deref())?;
         let mut o = SimOptions::from_config(&cfg.model, excitation);
-        if let Some(v) = duration {
-            o.duration_s = v;
+        drivetrain::summary::SimOverrides {
+            duration_s: duration,
+            dt_s: dt,
+            rpm,
+            seed,
+            mean_wind_m_s: wind,
         }
-        if let Some(v) = dt {
-            o.dt_s = v;
-        }
-        if let Some(v) = rpm {
-            o.rpm = v;
-        }
-        if let Some(v) = seed {
-            o.seed = v;
-        }
-        if let Some(v) = wind {
-            o.mean_wind_m_s = v;
-        }
-        if o.skip_s >= o.duration_s {
-            o.skip_s = 0.2 * o.duration_s;
-        }
+        .apply(&mut o);
         let dir = check_simulation(&cfg, kind, &o, out, force)?;
         let dt = Drivetrain::build(&cfg)?;
         simulate_cmd(&dt, kind, &o, dir, json, quiet).map(|_| ())
@@ -846,19 +836,8 @@ fn print_modal(results: &[ModalRun], json: bool) -> Result<()> {
         None
     };
     if json {
-        let first = &results[0].1;
-        let mut out = serde_json::json!({
-            "model": first.kind.name(),
-            "dofs": first.dofs,
-            "frequencies_hz": first.frequencies_hz,
-        });
-        if results.len() == 2 {
-            let full = &results[1].1;
-            out["full"] =
-                serde_json::json!({"dofs": full.dofs, "frequencies_hz": full.frequencies_hz});
-            out["mac_pairing"] = serde_json::to_value(&pairs)?;
-        }
-        outln!("{out}");
+        let runs: Vec<&drivetrain::modal::ModalAnalysis> = results.iter().map(|r| &r.1).collect();
+        outln!("{}", drivetrain::summary::modal_json(&runs)?);
         return Ok(());
     }
     for (build, a) in results {
@@ -905,17 +884,14 @@ fn gears_cmd(config: Option<&Path>, rpm: Option<f64>, json: bool) -> Result<()> 
     let rpm = rpm.unwrap_or(cfg.model.turbine.rated_rotor_speed_rpm);
     drivetrain::checks::positive("--rpm", rpm, 1000.0).map_err(anyhow::Error::msg)?;
     let dt = Drivetrain::build(&cfg)?;
-    let gb = &dt.gearbox;
-    let speeds = gb.member_speeds_rpm(rpm);
-    let fm = gb.mesh_frequencies_hz(rpm);
-    let stages = gear_stages(&dt, &fm);
+    let doc = drivetrain::summary::gears_json(&dt, rpm);
     if json {
-        outln!(
-            "{}",
-            serde_json::json!({"rpm": rpm, "ratio": gb.ratio(), "speeds_rpm": speeds, "stages": stages})
-        );
+        outln!("{doc}");
         return Ok(());
     }
+    let gb = &dt.gearbox;
+    let speeds = gb.member_speeds_rpm(rpm);
+    let stages = doc["stages"].as_array().cloned().unwrap_or_default();
     outln!("rotor speed {rpm} rpm, overall ratio {:.4}", gb.ratio());
     outln!("{:<22} {:>12}", "member", "speed (rpm)");
     for (m, v) in &speeds {
@@ -948,51 +924,6 @@ fn gears_cmd(config: Option<&Path>, rpm: Option<f64>, json: bool) -> Result<()> 
     Ok(())
 }
 
-/// `drivetrain gears --json` stages: name, kind, speed ratio output/input,
-/// mesh frequency and every mesh with its contact ratios and stiffness.
-fn gear_stages(dt: &Drivetrain, fm: &[f64]) -> Vec<serde_json::Value> {
-    use gear_mesh::train::StageMeshes;
-    let train = &dt.gearbox.train;
-    let mut m0 = 0;
-    let mut out = Vec::new();
-    for (s, st) in dt.meshes.stages.iter().enumerate() {
-        let (kind, pairs): (&str, Vec<&gear_mesh::StagePair>) = match st {
-            StageMeshes::Planetary(p) => ("planetary", vec![&p.sun_planet, &p.planet_ring]),
-            StageMeshes::Parallel(p) => ("parallel", vec![&p.pair]),
-        };
-        let n = st.elements().len();
-        let meshes: Vec<serde_json::Value> = (0..n)
-            .map(|k| {
-                let info = &dt.mesh_info[m0 + k];
-                let pair = pairs[(k * pairs.len()) / n.max(1)].geometry();
-                serde_json::json!({"name": info.name, "contact_ratio": pair.contact_ratio,
-                    "overlap_ratio": pair.overlap_ratio, "k_mean_n_per_m": info.mean_k,
-                    "k_min_n_per_m": info.min_max_k.0, "k_max_n_per_m": info.min_max_k.1})
-            })
-            .collect();
-        m0 += n;
-        let input = train.stage_input[s];
-        let v = &train.member_speed[s];
-        let members = train.stages[s].members();
-        let vin = members
-            .iter()
-            .position(|m| *m == input)
-            .map_or(1.0, |k| v[k]);
-        let vout = members
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| **m != input && !train.stages[s].is_held(**m))
-            .map(|(k, _)| v[k].abs())
-            .fold(0.0, f64::max);
-        out.push(
-            serde_json::json!({"name": dt.config.stages[s].name, "kind": kind,
-            "input": input.name(), "ratio": vout / vin.abs().max(1e-300),
-            "mesh_frequency_hz": fm.get(s).copied().unwrap_or(f64::NAN), "meshes": meshes}),
-        );
-    }
-    out
-}
-
 /// Simulate (options, estimate and output folder checked by
 /// [`check_simulation`]), write the folder, print the summary.
 fn simulate_cmd(
@@ -1020,26 +951,7 @@ fn simulate_cmd(
     })?;
     bar.finish_and_clear();
     let (sums, spectra) = drivetrain::output::summaries(&r, o.skip_s)?;
-    let mut channels = serde_json::Map::new();
-    for c in &sums {
-        channels.insert(c.name.clone(), serde_json::to_value(&c.summary)?);
-    }
-    let summary = serde_json::json!({
-        "model": kind.name(),
-        "dofs": r.dofs,
-        "excitation": o.excitation.label(),
-        "rpm": o.rpm,
-        "dt_s": o.dt_s,
-        "duration_s": o.duration_s,
-        "steps": r.steps,
-        "output_interval_s": r.dt_out,
-        "skipped_transient_s": o.skip_s,
-        "mean_aero_torque_n_m": r.mean_torque_n_m,
-        "wall_seconds": r.seconds,
-        "model_build_seconds": model.build_seconds,
-        "warnings": r.warnings,
-        "channels": channels,
-    });
+    let summary = drivetrain::summary::simulation_json(kind, o, &r, model.build_seconds, &sums)?;
     if let Some(d) = dir {
         drivetrain::output::write_run(&d, &r, &spectra, &summary)?;
         let fatigue = drivetrain::rating::evaluate(dt, &r, o)?;

@@ -39,7 +39,7 @@ KEY = ["Time", "RotSpeed", "RotTorq", "GenTq", "PtfmSurge", "PtfmSway", "PtfmHea
        "PtfmRoll", "PtfmPitch", "PtfmYaw", "PtfmTAxt", "PtfmTAyt", "PtfmTAzt"]
 FILES = {"Test23.outb": KEY, "Test24.outb": KEY,
          "flexdrive_f64.outb": None, "flexdrive_i16.outb": None, "flexdrive_i16_long.outb": None,
-         "fileid1_handmade.outb": None}
+         "flexdrive_simulate.outb": None, "fileid1_handmade.outb": None}
 STRIDE = 25
 
 

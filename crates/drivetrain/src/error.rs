@@ -14,6 +14,9 @@ pub enum DrivetrainError {
     /// Shell element problem.
     #[error(transparent)]
     Shell(#[from] fe_shell::ShellError),
+    /// A platform-motion or OpenFAST-file problem (reading or writing).
+    #[error(transparent)]
+    Platform(#[from] platform::PlatformError),
     /// Core (assembly, solver) problem.
     #[error(transparent)]
     Core(#[from] fe_core::CoreError),

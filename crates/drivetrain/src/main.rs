@@ -18,7 +18,7 @@ use drivetrain::config::LoadedConfig;
 use drivetrain::fingerprint::RunKey;
 use drivetrain::limits::{Estimate, ModelSize};
 use drivetrain::model::{Drivetrain, ModelKind};
-use drivetrain::output::{OutputDir, spec};
+use drivetrain::output::{OutputDir, SeriesFormat, spec};
 use drivetrain::simulate::{ExcitationSet, SimOptions};
 use drivetrain::studies::RpmRange;
 use drivetrain::topology::gearbox;
@@ -93,6 +93,10 @@ fn parse_campbell_rpm(s: &str) -> Result<RpmRange, String> {
 }
 
 /// `--excitation`.
+fn parse_format(s: &str) -> Result<SeriesFormat, String> {
+    SeriesFormat::parse(s)
+}
+
 fn parse_excitation(s: &str) -> Result<ExcitationSet, String> {
     ExcitationSet::parse(s).map_err(|e| e.to_string())
 }
@@ -168,6 +172,10 @@ struct RunCmd {
     /// Simulated time (s).
     #[arg(long, default_value_t = 5.0)]
     duration: f64,
+    /// Formats of the time series and spectra, comma separated: csv,
+    /// npy (a NumPy .npy file per channel), outb (OpenFAST binary).
+    #[arg(long, value_delimiter = ',', default_value = "csv", value_parser = parse_format)]
+    format: Vec<SeriesFormat>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -371,6 +379,10 @@ struct SimulateCmd {
     /// outputs (fatigue.json, fatigue_loads.csv).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Formats of the time series and spectra, comma separated: csv,
+    /// npy (a NumPy .npy file per channel), outb (OpenFAST binary).
+    #[arg(long, value_delimiter = ',', default_value = "csv", value_parser = parse_format)]
+    format: Vec<SeriesFormat>,
     /// Print exactly one JSON object (the summary) on stdout.
     #[arg(long)]
     json: bool,
@@ -449,10 +461,11 @@ impl RunCmd {
             config,
             out,
             duration,
+            format,
             quiet,
             force,
         } = self;
-        run_main_job(config.as_deref(), &out, duration, quiet, force)
+        run_main_job(config.as_deref(), &out, duration, &format, quiet, force)
     }
 }
 
@@ -598,6 +611,7 @@ impl SimulateCmd {
             seed,
             wind,
             out,
+            format,
             json,
             quiet,
             force,
@@ -621,6 +635,7 @@ impl SimulateCmd {
         .apply(&mut o);
         let dir = check_simulation(&cfg, kind, &o, out, force)?;
         let dt = Drivetrain::build(&cfg)?;
+        let dir = dir.map(|d| (d, format.as_slice()));
         simulate_cmd(&dt, kind, &o, dir, json, quiet).map(|_| ())
     }
 }
@@ -930,7 +945,7 @@ fn simulate_cmd(
     dt: &Drivetrain,
     kind: ModelKind,
     o: &SimOptions,
-    dir: Option<OutputDir>,
+    dir: Option<(OutputDir, &[SeriesFormat])>,
     json: bool,
     quiet: bool,
 ) -> Result<serde_json::Value> {
@@ -952,8 +967,8 @@ fn simulate_cmd(
     bar.finish_and_clear();
     let (sums, spectra) = drivetrain::output::summaries(&r, o.skip_s)?;
     let summary = drivetrain::summary::simulation_json(kind, o, &r, model.build_seconds, &sums)?;
-    if let Some(d) = dir {
-        drivetrain::output::write_run(&d, &r, &spectra, &summary)?;
+    if let Some((d, formats)) = dir {
+        drivetrain::output::write_run(&d, &r, &spectra, &summary, formats)?;
         let fatigue = drivetrain::rating::evaluate(dt, &r, o)?;
         drivetrain::output::write_fatigue(&d, &fatigue)?;
         let p = d.finish()?;
@@ -1024,6 +1039,7 @@ fn run_main_job(
     config: Option<&Path>,
     out: &Path,
     duration: f64,
+    formats: &[SeriesFormat],
     quiet: bool,
     force: bool,
 ) -> Result<()> {
@@ -1050,7 +1066,14 @@ fn run_main_job(
         o.duration_s,
         o.rpm
     );
-    simulate_cmd(&dt, ModelKind::Reduced, &o, Some(dir), false, quiet)?;
+    simulate_cmd(
+        &dt,
+        ModelKind::Reduced,
+        &o,
+        Some((dir, formats)),
+        false,
+        quiet,
+    )?;
     Ok(())
 }
 

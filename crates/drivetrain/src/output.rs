@@ -1,6 +1,7 @@
 //! Post-processing and output of a simulation: channel summaries (mean,
 //! amplitude after the start-up transient, largest spectral lines), the
-//! time-series and spectrum CSV files, and the plots of gear 4 θz.
+//! time series and spectra in the formats of [`SeriesFormat`] (CSV, NumPy
+//! `.npy`, OpenFAST `.outb`), and the plots of gear 4 θz.
 //!
 //! Output folders follow the policy of [`fe_core::output`]: written into a
 //! temporary sibling folder, moved into place at the end ([`OutputDir`]),
@@ -209,18 +210,97 @@ pub fn plot_reference(
     Ok(())
 }
 
-/// Write `timeseries.csv`, `spectra.csv`, `summary.json` and the plots of
-/// gear 4 θz (`gear4_theta_z.{png,svg}`, `gear4_theta_z_spectrum.{png,svg}`)
-/// into `dir`. `spectra` are the channels' spectra from [`summaries`],
-/// `summary` is the JSON object to store.
+/// A file format of the time series and spectra of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SeriesFormat {
+    /// `timeseries.csv` and `spectra.csv`: one column per channel, numbers
+    /// in shortest round-trip form (exact).
+    Csv,
+    /// `timeseries/<channel>.npy` (with `time_s.npy`) and
+    /// `spectra/<channel>.npy` (with `frequency_hz.npy`): one 1-D `<f8`
+    /// array per channel (exact; `numpy.load` reads each), and
+    /// `timeseries/channels.json` with every channel's name, unit and file.
+    Npy,
+    /// `timeseries.outb`: OpenFAST's binary output, FileID 4 (int16 codes
+    /// with a float32 scale and offset per channel, channel names of any
+    /// length), what OpenFAST itself writes; the read-back error is half a
+    /// code of the channel's range (docs/theory/openfast.md §4). Spectra
+    /// go to `spectra.csv`.
+    Outb,
+}
+
+impl SeriesFormat {
+    /// The name on the command line (`csv`, `npy`, `outb`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SeriesFormat::Csv => "csv",
+            SeriesFormat::Npy => "npy",
+            SeriesFormat::Outb => "outb",
+        }
+    }
+
+    /// Parse a name of [`SeriesFormat::name`].
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "csv" => Ok(SeriesFormat::Csv),
+            "npy" => Ok(SeriesFormat::Npy),
+            "outb" => Ok(SeriesFormat::Outb),
+            _ => Err(format!("unknown format '{s}' (one of csv, npy, outb)")),
+        }
+    }
+}
+
+/// The SI unit of a channel, from its quantity suffix: rotations `rad`,
+/// displacements `m`, forces `N`; `-` for anything else.
+pub fn channel_unit(name: &str) -> &'static str {
+    let q = name.rsplit('.').next().unwrap_or(name);
+    match q {
+        "theta_x" | "theta_y" | "theta_z" => "rad",
+        "x" | "y" | "z" => "m",
+        _ if q.starts_with("force") => "N",
+        _ => "-",
+    }
+}
+
+/// Write the time series and spectra in every format of `formats`,
+/// `summary.json` and the plots of the reference channel
+/// (`gear4_theta_z.{png,svg}`, `gear4_theta_z_spectrum.{png,svg}` for
+/// li2019) into `dir`. `spectra` are the channels' spectra from
+/// [`summaries`], `summary` is the JSON object to store.
 pub fn write_run(
     dir: &OutputDir,
     r: &SimResult,
     spectra: &[Spectrum],
     summary: &serde_json::Value,
+    formats: &[SeriesFormat],
 ) -> Res<()> {
-    // time series and spectra: streamed into the temporary folder (the
-    // folder's rename makes the result appear at once; no per-file fsync)
+    // streamed into the temporary folder (the folder's rename makes the
+    // result appear at once; no per-file fsync)
+    if formats.contains(&SeriesFormat::Csv) {
+        write_series_csv(dir, r)?;
+    }
+    if formats.contains(&SeriesFormat::Npy) {
+        write_series_npy(dir, r, spectra)?;
+    }
+    if formats.contains(&SeriesFormat::Outb) {
+        write_series_outb(dir, r, summary)?;
+    }
+    if formats.contains(&SeriesFormat::Csv)
+        || (formats.contains(&SeriesFormat::Outb) && !formats.contains(&SeriesFormat::Npy))
+    {
+        write_spectra_csv(dir, r, spectra)?;
+    }
+    if let Some(i) = r.names.iter().position(|n| *n == r.reference_channel) {
+        plot_reference(dir, "", "", r, &spectra[i], 1000.0)?;
+    }
+    let text =
+        serde_json::to_string_pretty(summary).map_err(|e| DrivetrainError::Model(e.to_string()))?;
+    write_text(&dir.file("summary.json"), &text)?;
+    Ok(())
+}
+
+/// `timeseries.csv`: `time_s` and every channel, a row per output sample.
+fn write_series_csv(dir: &OutputDir, r: &SimResult) -> Res<()> {
     let path = dir.file("timeseries.csv");
     let mut w = Csv::create(&path)?;
     w.text("time_s");
@@ -238,7 +318,11 @@ pub fn write_run(
         w.text("\n");
         w.flush_if_full()?;
     }
-    w.finish()?;
+    w.finish()
+}
+
+/// `spectra.csv`: `frequency_hz` and every channel's amplitude spectrum.
+fn write_spectra_csv(dir: &OutputDir, r: &SimResult, spectra: &[Spectrum]) -> Res<()> {
     let path = dir.file("spectra.csv");
     let mut w = Csv::create(&path)?;
     w.text("frequency_hz");
@@ -258,14 +342,60 @@ pub fn write_run(
             w.flush_if_full()?;
         }
     }
-    w.finish()?;
-    // plots of gear 4 θz
-    if let Some(i) = r.names.iter().position(|n| *n == r.reference_channel) {
-        plot_reference(dir, "", "", r, &spectra[i], 1000.0)?;
+    w.finish()
+}
+
+/// The `.npy` files of [`SeriesFormat::Npy`] and the channel index.
+fn write_series_npy(dir: &OutputDir, r: &SimResult, spectra: &[Spectrum]) -> Res<()> {
+    use fe_core::npy::write_npy;
+    let ts = dir.subdir("timeseries")?;
+    write_npy(&ts.join("time_s.npy"), &r.times)?;
+    let mut index = Vec::with_capacity(r.names.len());
+    for (n, c) in r.names.iter().zip(&r.channels) {
+        let file = format!("{n}.npy");
+        write_npy(&ts.join(&file), c)?;
+        index.push(serde_json::json!({"name": n, "unit": channel_unit(n), "file": file}));
     }
+    let doc = serde_json::json!({"time": {"file": "time_s.npy", "unit": "s"},
+        "output_interval_s": r.dt_out, "channels": index});
     let text =
-        serde_json::to_string_pretty(summary).map_err(|e| DrivetrainError::Model(e.to_string()))?;
-    write_text(&dir.file("summary.json"), &text)?;
+        serde_json::to_string_pretty(&doc).map_err(|e| DrivetrainError::Model(e.to_string()))?;
+    write_text(&ts.join("channels.json"), &text)?;
+    let sp = dir.subdir("spectra")?;
+    if let Some(first) = spectra.first() {
+        write_npy(&sp.join("frequency_hz.npy"), &first.frequencies_hz)?;
+    }
+    for (n, s) in r.names.iter().zip(spectra) {
+        write_npy(&sp.join(format!("{n}.npy")), &s.amplitudes)?;
+    }
+    Ok(())
+}
+
+/// `timeseries.outb` of [`SeriesFormat::Outb`]: time (s) and every channel
+/// in SI units ([`channel_unit`]), the run described by its model,
+/// excitation and speed.
+fn write_series_outb(dir: &OutputDir, r: &SimResult, summary: &serde_json::Value) -> Res<()> {
+    use platform::openfast::{OpenFastOutput, OutbEncoding};
+    let describe = |k: &str| summary.get(k).map(|v| v.to_string()).unwrap_or_default();
+    let description = format!(
+        "flexdrive {} simulate: {} model, excitation {}, {} rpm",
+        env!("CARGO_PKG_VERSION"),
+        describe("model").trim_matches('"'),
+        describe("excitation").trim_matches('"'),
+        describe("rpm")
+    );
+    let names = std::iter::once("Time".to_string())
+        .chain(r.names.iter().cloned())
+        .collect();
+    let units = std::iter::once("s".to_string())
+        .chain(r.names.iter().map(|n| channel_unit(n).to_string()))
+        .collect();
+    let columns = std::iter::once(r.times.clone())
+        .chain(r.channels.iter().cloned())
+        .collect();
+    let path = dir.file("timeseries.outb");
+    let out = OpenFastOutput::new(description, names, units, columns, "timeseries.outb")?;
+    out.write_outb(&path, OutbEncoding::Int16LongNames)?;
     Ok(())
 }
 

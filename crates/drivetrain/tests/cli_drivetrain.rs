@@ -448,3 +448,111 @@ fn campbell_lists_crossings() {
         assert!((5.0..=20.0).contains(&r));
     }
 }
+
+/// The columns of a CSV written by `simulate` (header, then one vector per
+/// column; the shortest round-trip numbers parse back exactly).
+fn csv_columns(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols = vec![Vec::new(); header.len()];
+    for l in lines {
+        for (c, v) in cols.iter_mut().zip(l.split(',')) {
+            c.push(v.parse::<f64>().unwrap());
+        }
+    }
+    (header, cols)
+}
+
+#[test]
+fn every_series_format_reads_back_the_written_values() {
+    let dir = scratch("formats");
+    let out_dir = dir.join("res");
+    let out = bin()
+        .args([
+            "simulate",
+            "--excitation",
+            "tvms,ts",
+            "--duration",
+            "0.2",
+            "--quiet",
+            "--format",
+            "csv,npy,outb",
+            "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (names, cols) = csv_columns(&out_dir.join("timeseries.csv"));
+    assert!(names.len() > 100, "{} channels", names.len());
+    // npy: every channel bit for bit (both are exact)
+    let ts = out_dir.join("timeseries");
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ts.join("channels.json")).unwrap()).unwrap();
+    let listed = index["channels"].as_array().unwrap();
+    assert_eq!(listed.len(), names.len() - 1);
+    let time = fe_core::npy::read_npy(&ts.join("time_s.npy")).unwrap();
+    assert_eq!(time.shape, vec![cols[0].len()]);
+    assert_eq!(time.data, cols[0]);
+    for (entry, (name, col)) in listed.iter().zip(names.iter().zip(&cols).skip(1)) {
+        assert_eq!(entry["name"], name.as_str());
+        let a = fe_core::npy::read_npy(&ts.join(entry["file"].as_str().unwrap())).unwrap();
+        assert_eq!(&a.data, col, "{name}");
+    }
+    let (_, spectra) = csv_columns(&out_dir.join("spectra.csv"));
+    let f = fe_core::npy::read_npy(&out_dir.join("spectra/frequency_hz.npy")).unwrap();
+    assert_eq!(f.data, spectra[0]);
+    let s = fe_core::npy::read_npy(&out_dir.join("spectra/gear4.theta_z.npy")).unwrap();
+    let g4 = names.iter().position(|n| n == "gear4.theta_z").unwrap();
+    assert_eq!(s.data, spectra[g4]);
+    // outb (int16 codes): every channel within its derived round-trip bound
+    // of the exact value (half a code of the channel's range plus the
+    // float32 rounding of scale and offset, docs/theory/openfast.md §4)
+    let ob = platform::OpenFastOutput::read(out_dir.join("timeseries.outb")).unwrap();
+    assert_eq!(ob.channels().len(), names.len());
+    let scales = ob.scales().unwrap();
+    for (t, u) in ob.times().iter().zip(&cols[0]) {
+        // time is stored as float64 start and step: t0 + k dt
+        assert!((t - u).abs() <= 1e-12, "time {t} vs {u}");
+    }
+    for (c, name) in names.iter().enumerate().skip(1) {
+        assert_eq!(&ob.channels()[c], name);
+        let unit = &ob.units()[c];
+        let want = drivetrain::output::channel_unit(name);
+        assert_eq!(unit, want, "{name}");
+        let bound = scales[c - 1].round_trip_bound();
+        let err = ob.columns()[c]
+            .iter()
+            .zip(&cols[c])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err <= bound, "{name}: {err:e} > {bound:e}");
+    }
+    assert!(ob.description().contains("excitation tvms,ts"));
+}
+
+#[test]
+fn unknown_series_format_is_a_usage_error() {
+    let dir = scratch("badformat");
+    let out = bin()
+        .args([
+            "simulate",
+            "--duration",
+            "0.1",
+            "--format",
+            "csv,hdf5",
+            "--out",
+        ])
+        .arg(dir.join("res"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown format 'hdf5'"), "{err}");
+    assert!(!dir.join("res").exists());
+}

@@ -1,5 +1,7 @@
 //! Streaming `.npy` output: 100 s at 2 kHz of 57 channels is 11.4 million
-//! values; this writes one channel of 200,000 samples (a 1.6 MB file).
+//! values; this writes one channel of 200,000 samples (a 1.6 MB file),
+//! a sample per call and the whole channel in one call (as `simulate
+//! --format npy` does).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fe_core::npy::NpyWriter;
@@ -16,6 +18,9 @@ fn bench(c: &mut Criterion) {
             }
             w.finish().unwrap();
         })
+    });
+    c.bench_function("npy_write_200k_samples_one_push", |b| {
+        b.iter(|| fe_core::npy::write_npy(&dir.join("ch.npy"), &samples).unwrap())
     });
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -98,9 +98,23 @@ impl NpyWriter {
         let out = self.out.as_mut().ok_or_else(|| {
             CoreError::InvalidArgument(format!("{}: writer already finished", self.path.display()))
         })?;
-        for v in values {
-            out.write_all(&v.to_le_bytes())
-                .map_err(|e| CoreError::InvalidArgument(format!("{}: {e}", self.tmp.display())))?;
+        let io =
+            |e: std::io::Error| CoreError::InvalidArgument(format!("{}: {e}", self.tmp.display()));
+        if values.len() < 64 {
+            for v in values {
+                out.write_all(&v.to_le_bytes()).map_err(io)?;
+            }
+            self.values += values.len() as u64;
+            return Ok(());
+        }
+        // long pushes are converted in blocks of 512 values, so that the
+        // buffered writer sees one 4 KiB copy instead of 512 small ones
+        let mut bytes = [0u8; 8 * 512];
+        for block in values.chunks(512) {
+            for (b, v) in bytes.chunks_exact_mut(8).zip(block) {
+                b.copy_from_slice(&v.to_le_bytes());
+            }
+            out.write_all(&bytes[..8 * block.len()]).map_err(io)?;
         }
         self.values += values.len() as u64;
         Ok(())

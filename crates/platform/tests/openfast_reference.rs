@@ -250,6 +250,8 @@ fn files_written_by_flexdrive_read_back_by_weio() {
         "flexdrive_f64.outb",
         "flexdrive_i16.outb",
         "flexdrive_i16_long.outb",
+        // a whole `drivetrain simulate --format outb` result (105 channels)
+        "flexdrive_simulate.outb",
     ] {
         let w = compare(file, true);
         eprintln!("{file}: largest difference from weio: {w:?}");

@@ -466,6 +466,33 @@ pub struct CarrierGeometry {
     pub n_web: usize,
 }
 
+/// A shell section of a user mesh: the elements of an element set (an
+/// `*ELSET` of an `.inp` file, a physical surface of a Gmsh `.msh` file)
+/// get this thickness and the component's material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShellSectionConfig {
+    /// The element set.
+    pub set: String,
+    /// Shell thickness (m).
+    pub thickness_m: f64,
+}
+
+/// Refuse `shell_sections` of a component that has no user mesh (they
+/// would be ignored).
+fn only_with_mesh(
+    what: &str,
+    sections: &[ShellSectionConfig],
+    mesh: &Option<PathBuf>,
+) -> Result<(), DrivetrainError> {
+    if !sections.is_empty() && mesh.is_none() {
+        return Err(DrivetrainError::Config(format!(
+            "{what}.shell_sections: only for a user mesh (`mesh = \"file\"`)"
+        )));
+    }
+    Ok(())
+}
+
 /// A planet carrier: generated shells, a user mesh or a rigid body (exactly one).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -477,6 +504,11 @@ pub struct CarrierConfig {
     /// file) with node sets `BORE_A`, `BORE_B`, `PIN1..n`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<PathBuf>,
+    /// Shell sections of the user mesh, of `material`; given, they replace
+    /// the file's shell sections (a Gmsh `.msh` file has none, so it needs
+    /// them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shell_sections: Vec<ShellSectionConfig>,
     /// A rigid carrier at the stage centre; the pins are rigidly tied to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rigid: Option<RigidConfig>,
@@ -509,6 +541,9 @@ pub struct RingConfig {
     /// A user shell mesh with the node set `FIXED` (clamped).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<PathBuf>,
+    /// Shell sections of the user mesh, as for the carrier.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shell_sections: Vec<ShellSectionConfig>,
     /// A rigid ring at the stage centre (held: fixed; else on its shaft).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rigid: Option<RigidConfig>,
@@ -866,6 +901,7 @@ impl LoadedConfig {
         let planets = st.planets.unwrap_or(0);
         if let Some(c) = &st.carrier {
             let what = format!("{key}.carrier");
+            only_with_mesh(&what, &c.shell_sections, &c.mesh)?;
             let mesh = match (&c.generated, &c.mesh) {
                 (Some(g), _) => {
                     let gear_mesh::train::TrainStage::Planetary(p) =
@@ -887,7 +923,13 @@ impl LoadedConfig {
                         st.z_m,
                     )?)
                 }
-                (None, Some(p)) => Some(read_user_mesh(self, p, &format!("{what}.mesh"))?),
+                (None, Some(p)) => Some(read_user_mesh(
+                    self,
+                    p,
+                    &c.shell_sections,
+                    &c.material,
+                    &format!("{what}.mesh"),
+                )?),
                 _ => None,
             };
             if let Some(mesh) = mesh {
@@ -902,11 +944,19 @@ impl LoadedConfig {
         }
         if let Some(r) = &st.ring_gear {
             let what = format!("{key}.ring_gear");
+            only_with_mesh(&what, &r.shell_sections, &r.mesh)?;
             let width = st.ring.as_ref().map_or(0.0, |g| g.width_mm * 1e-3);
             let mesh = match (&r.generated, &r.mesh) {
                 (Some(g), _) => Some((ring_mesh(g, &r.material, cal, width, st.z_m)?, "END0")),
                 (None, Some(p)) => {
-                    Some((read_user_mesh(self, p, &format!("{what}.mesh"))?, "FIXED"))
+                    let m = read_user_mesh(
+                        self,
+                        p,
+                        &r.shell_sections,
+                        &r.material,
+                        &format!("{what}.mesh"),
+                    )?;
+                    Some((m, "FIXED"))
                 }
                 _ => None,
             };

@@ -129,7 +129,7 @@ impl ModelSize {
 }
 
 fn mesh_nodes(cfg: &LoadedConfig, p: &std::path::Path) -> Res<f64> {
-    let m = crate::model::read_user_mesh(cfg, p, "mesh")?;
+    let m = crate::model::read_mesh_file(cfg, p, "mesh")?;
     Ok(m.nodes.len() as f64)
 }
 

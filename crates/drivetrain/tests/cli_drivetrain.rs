@@ -556,3 +556,103 @@ fn unknown_series_format_is_a_usage_error() {
     assert!(err.contains("unknown format 'hdf5'"), "{err}");
     assert!(!dir.join("res").exists());
 }
+
+/// The default description with the first stage's carrier replaced by
+/// `carrier` (a TOML inline table).
+fn with_carrier(carrier: &str) -> String {
+    let text = default_text();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("carrier = { generated"))
+        .unwrap()
+        .to_string();
+    text.replacen(&line, &format!("carrier = {carrier}"), 1)
+}
+
+fn modal_frequencies(dir: &Path, name: &str, text: &str) -> Vec<f64> {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    let v = json(
+        &bin()
+            .args(["modal", "--modes", "12", "--json", "--config"])
+            .arg(&path)
+            .output()
+            .unwrap(),
+    );
+    v["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn gmsh_carrier_gives_the_frequencies_of_its_inp_export() {
+    // the whole first-stage carrier meshed by Gmsh (two plates, three webs,
+    // 1,961 nodes; validation/tools/gmsh_carrier.py), once as MSH 4.1 and
+    // once in Gmsh's own Abaqus export with the same two shell sections
+    let dir = scratch("gmsh_carrier");
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gmsh_carrier");
+    let msh = data.join("carrier.msh");
+    let inp = data.join("carrier.inp");
+    let sections =
+        r#"[{ set = "PLATES", thickness_m = 0.07 }, { set = "WEBS", thickness_m = 0.06 }]"#;
+    let a = modal_frequencies(
+        &dir,
+        "msh.toml",
+        &with_carrier(&format!(
+            "{{ mesh = {msh:?}, shell_sections = {sections} }}"
+        )),
+    );
+    let b = modal_frequencies(
+        &dir,
+        "inp.toml",
+        &with_carrier(&format!("{{ mesh = {inp:?} }}")),
+    );
+    assert_eq!(a.len(), 12);
+    // the same nodes, elements and sections read by two readers: only the
+    // round-off of the eigen solve differs (2.5e-12 measured); a section
+    // off by 1 mm, or a node set missing a node, moves modes by far more
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!((x - y).abs() <= 1e-9 * y, "mode {}: {x} vs {y}", k + 1);
+    }
+    // a thickness changes the model: the check above can fail
+    let thin = r#"[{ set = "PLATES", thickness_m = 0.069 }, { set = "WEBS", thickness_m = 0.06 }]"#;
+    let c = modal_frequencies(
+        &dir,
+        "thin.toml",
+        &with_carrier(&format!("{{ mesh = {msh:?}, shell_sections = {thin} }}")),
+    );
+    assert!(c.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6 * y));
+}
+
+#[test]
+fn gmsh_carrier_without_thicknesses_is_refused() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gmsh_carrier");
+    let msh = data.join("carrier.msh");
+    refused(
+        "msh_no_sections",
+        &with_carrier(&format!("{{ mesh = {msh:?} }}")),
+        &[],
+        "carries no shell thicknesses",
+    );
+    refused(
+        "msh_bad_set",
+        &with_carrier(&format!(
+            "{{ mesh = {msh:?}, shell_sections = [{{ set = \"PLATE\", thickness_m = 0.07 }}] }}"
+        )),
+        &[],
+        "no element set PLATE (it has: PLATES, WEBS)",
+    );
+    refused(
+        "sections_without_mesh",
+        &default_text().replacen(
+            "carrier = { generated = {",
+            "carrier = { shell_sections = [{ set = \"PLATES\", thickness_m = 0.07 }], generated = {",
+            1,
+        ),
+        &[],
+        "shell_sections: only for a user mesh",
+    );
+}

@@ -59,7 +59,7 @@ use std::path::Path;
 pub use check::{COINCIDENT_TOL, PARALLEL_TOL};
 pub use error::{InpError, Warning};
 pub use fe_core::mesh::{Mesh, SourceLoc};
-pub use msh::{assign_shell_section, parse_msh, read_msh};
+pub use msh::{assign_shell_section, assign_shell_section_to, parse_msh, read_msh};
 pub use reader::{
     DEFAULT_GENERAL_SHEAR_COEFFICIENT, MAX_INCLUDE_DEPTH, MAX_SET_WORK, ReadResult, parse_inp,
     parse_inp_bytes, read_inp,

@@ -76,14 +76,31 @@ pub fn assign_shell_section(mesh: &mut Mesh, thickness_m: f64, material: Materia
         .flat_map(|b| b.ids.iter().copied())
         .collect();
     mesh.element_sets.insert("ALL_SHELLS".into(), ids);
+    assign_shell_section_to(mesh, "ALL_SHELLS", thickness_m, material);
+}
+
+/// Give the elements of the element set `elset` (a physical surface of an
+/// MSH file) a shell section of `thickness_m` (m) and `material`, added to
+/// the mesh's materials under its upper-case name. Returns `false`, and
+/// changes nothing, when the mesh has no such element set.
+pub fn assign_shell_section_to(
+    mesh: &mut Mesh,
+    elset: &str,
+    thickness_m: f64,
+    material: Material,
+) -> bool {
+    if !mesh.element_sets.contains_key(elset) {
+        return false;
+    }
     let name = material.name.to_ascii_uppercase();
     mesh.sections.push(Section::Shell {
-        elset: "ALL_SHELLS".into(),
+        elset: elset.into(),
         material: name.clone(),
         thickness: thickness_m,
         loc: material.loc.clone(),
     });
     mesh.materials.insert(name, material);
+    true
 }
 
 /// A line-oriented view of the text with 1-based line numbers.

@@ -535,7 +535,13 @@ impl Build<'_> {
                 shift_xy(&mut m, p.origin_m);
                 Ok(m)
             }
-            (None, Some(path)) => read_mesh(self.cfg, path, &format!("{what}.mesh")),
+            (None, Some(path)) => read_mesh(
+                self.cfg,
+                path,
+                &cc.shell_sections,
+                &cc.material,
+                &format!("{what}.mesh"),
+            ),
             (None, None) => Err(config_err(format!("{what}: give generated, mesh or rigid"))),
         }
     }
@@ -590,7 +596,16 @@ impl Build<'_> {
                 shift_xy(&mut m, p.origin_m);
                 (m, "END0")
             }
-            (None, Some(path)) => (read_mesh(self.cfg, path, &format!("{what}.mesh"))?, "FIXED"),
+            (None, Some(path)) => {
+                let m = read_mesh(
+                    self.cfg,
+                    path,
+                    &rc.shell_sections,
+                    &rc.material,
+                    &format!("{what}.mesh"),
+                )?;
+                (m, "FIXED")
+            }
             (None, None) => {
                 return Err(config_err(format!("{what}: give generated, mesh or rigid")));
             }

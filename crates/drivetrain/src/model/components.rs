@@ -10,6 +10,7 @@ use fe_core::mesh::Mesh;
 use super::{Component, ComponentKind, Res};
 use crate::config::{
     CalibrationConfig, CarrierGeometry, LoadedConfig, MaterialConfig, RingGeometry,
+    ShellSectionConfig,
 };
 use crate::error::DrivetrainError;
 use crate::fe_model::FeModel;
@@ -39,9 +40,10 @@ pub fn set_nodes(mesh: &Mesh, name: &str, what: &str) -> Res<Vec<usize>> {
         .collect()
 }
 
-/// Read a user mesh of the description (bounded read; `.msh` is Gmsh 4.1
-/// ASCII, anything else Abaqus `.inp`; a missing file is named as such).
-pub fn read_mesh(cfg: &LoadedConfig, p: &Path, what: &str) -> Res<Mesh> {
+/// Read a user mesh file of the description as it is (bounded read;
+/// `.msh` is Gmsh 4.1 ASCII, anything else Abaqus `.inp`; a missing file is
+/// named as such). `what` names the component in messages.
+pub fn read_mesh_file(cfg: &LoadedConfig, p: &Path, what: &str) -> Res<Mesh> {
     let path = cfg.resolve(p);
     if !path.exists() {
         return Err(DrivetrainError::Config(format!(
@@ -49,13 +51,82 @@ pub fn read_mesh(cfg: &LoadedConfig, p: &Path, what: &str) -> Res<Mesh> {
             path.display()
         )));
     }
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("msh"))
-    {
+    if is_msh(&path) {
         return Ok(fe_io::read_msh(&path)?);
     }
     Ok(fe_io::read_inp(&path)?.mesh)
+}
+
+fn is_msh(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("msh"))
+}
+
+/// Read a user shell mesh of the description ([`read_mesh_file`]) with its
+/// sections: non-empty `sections` replace the file's shell sections by one
+/// section per element set, of `material`; a `.msh` mesh of shells needs
+/// them (the format has no thicknesses).
+pub fn read_mesh(
+    cfg: &LoadedConfig,
+    p: &Path,
+    sections: &[ShellSectionConfig],
+    material: &MaterialConfig,
+    what: &str,
+) -> Res<Mesh> {
+    let mut mesh = read_mesh_file(cfg, p, what)?;
+    let key = what.strip_suffix(".mesh").unwrap_or(what);
+    if !sections.is_empty() {
+        assign_sections(&mut mesh, sections, material, &cfg.source, key)?;
+    } else if is_msh(p) && mesh.blocks.iter().any(|b| !b.kind.is_beam()) {
+        let mut sets: Vec<&str> = mesh.element_sets.keys().map(String::as_str).collect();
+        sets.sort_unstable();
+        return Err(DrivetrainError::Config(format!(
+            "{what}: a Gmsh .msh file carries no shell thicknesses; give {key}.shell_sections = \
+             [{{ set = \"NAME\", thickness_m = T }}, ...] for its element sets ({})",
+            sets.join(", ")
+        )));
+    }
+    Ok(mesh)
+}
+
+/// Replace the shell sections of `mesh` by `sections` of `material`.
+fn assign_sections(
+    mesh: &mut Mesh,
+    sections: &[ShellSectionConfig],
+    material: &MaterialConfig,
+    source: &str,
+    key: &str,
+) -> Res<()> {
+    mesh.sections
+        .retain(|s| !matches!(s, fe_core::mesh::Section::Shell { .. }));
+    for s in sections {
+        crate::checks::positive(
+            &format!("{key}.shell_sections.{}.thickness_m", s.set),
+            s.thickness_m,
+            1.0,
+        )
+        .map_err(DrivetrainError::Config)?;
+        let m = fe_core::mesh::Material {
+            name: "DESCRIPTION_MATERIAL".into(),
+            young: material.young_pa,
+            poisson: material.poisson,
+            density: material.density_kg_m3,
+            loc: fe_core::mesh::SourceLoc {
+                file: source.into(),
+                line: 0,
+            },
+        };
+        if !fe_io::assign_shell_section_to(mesh, &s.set, s.thickness_m, m) {
+            let mut have: Vec<&str> = mesh.element_sets.keys().map(String::as_str).collect();
+            have.sort_unstable();
+            return Err(DrivetrainError::Config(format!(
+                "{key}.shell_sections: the mesh has no element set {} (it has: {})",
+                s.set,
+                have.join(", ")
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// A generated carrier: two annular plates with `planets` pin holes on the

@@ -58,7 +58,9 @@ mod build;
 mod components;
 mod registry;
 
-pub use components::{carrier_mesh, read_mesh as read_user_mesh, ring_mesh, set_nodes};
+pub use components::{
+    carrier_mesh, read_mesh as read_user_mesh, read_mesh_file, ring_mesh, set_nodes,
+};
 pub use registry::{Aliases, Registry};
 
 type Res<T> = Result<T, DrivetrainError>;

@@ -1095,6 +1095,7 @@ fn sweep_outputs(dir: &Path) -> Vec<String> {
         for e in rd.flatten() {
             let n = e.file_name().to_string_lossy().into_owned();
             if n == "sweep.csv"
+                || n == "sweep_peaks.csv"
                 || (n.starts_with("sweep_") && (n.ends_with(".png") || n.ends_with(".svg")))
             {
                 v.push(n);

@@ -164,10 +164,11 @@ impl Csv {
 }
 
 /// Plots of the reference channel ([`SimResult::reference_channel`], gear 4
-/// θz for li2019) against time and of its spectrum up to `fmax_hz` (PNG and
-/// SVG, `<prefix><channel>[_spectrum].{png,svg}` with `.` written `_`), both
-/// decimated to 4,000 points keeping the peaks; `label` (e.g. ` under ts`)
-/// goes into the titles.
+/// θz for li2019) against time and of its spectrum up to `fmax_hz` on a log
+/// axis with harmonics 1–3 of every stage's mesh frequency marked (PNG and
+/// SVG, `<prefix><channel>[_spectrum].{png,svg}` with `.` written `_`),
+/// both decimated to 4,000 points keeping the peaks; `label` (e.g. ` under
+/// ts`) goes into the titles.
 pub fn plot_reference(
     dir: &OutputDir,
     prefix: &str,
@@ -190,22 +191,36 @@ pub fn plot_reference(
         .map(|(f, a)| (*f, *a))
         .collect();
     let spts = decimate_peaks(&spts, 4000);
+    let unit = channel_unit(ch);
+    let time = fe_core::plot::LinePlot::new(
+        &format!("{ch} against time{label}"),
+        "time (s)",
+        &format!("{ch} ({unit})"),
+    )
+    .series(ch, pts);
+    let mut spectrum = fe_core::plot::LinePlot::new(
+        &format!("{ch} amplitude spectrum{label}"),
+        "frequency (Hz)",
+        &format!("amplitude ({unit})"),
+    )
+    .series(ch, spts)
+    .log_y(true);
+    for (name, f) in &r.mesh_frequencies_hz {
+        for h in (1..=3).filter(|h| *h as f64 * f <= fmax_hz) {
+            let label = if h == 1 {
+                name.clone()
+            } else {
+                format!("{h} {name}")
+            };
+            spectrum = spectrum.mark(fe_core::plot::Mark::VLine {
+                x: h as f64 * f,
+                label,
+            });
+        }
+    }
     for ext in ["png", "svg"] {
-        fe_core::plot::LinePlot::new(
-            &format!("Gear 4 torsional vibration{label}"),
-            "time (s)",
-            "gear 4 θz (rad)",
-        )
-        .series(ch, pts.clone())
-        .write(&dir.file(&format!("{prefix}{file}.{ext}")))?;
-        fe_core::plot::LinePlot::new(
-            &format!("Gear 4 θz amplitude spectrum{label}"),
-            "frequency (Hz)",
-            "amplitude (rad)",
-        )
-        .series("gear4.theta_z", spts.clone())
-        .log_y(true)
-        .write(&dir.file(&format!("{prefix}gear4_theta_z_spectrum.{ext}")))?;
+        time.write(&dir.file(&format!("{prefix}{file}.{ext}")))?;
+        spectrum.write(&dir.file(&format!("{prefix}{file}_spectrum.{ext}")))?;
     }
     Ok(())
 }

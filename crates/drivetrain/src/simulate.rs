@@ -273,6 +273,8 @@ pub struct SimResult {
     pub warnings: Vec<String>,
     /// The reference channel ([`Drivetrain::reference_channel`]).
     pub reference_channel: String,
+    /// Every stage's mesh frequency at the run's speed (name, Hz).
+    pub mesh_frequencies_hz: Vec<(String, f64)>,
 }
 
 impl SimResult {
@@ -403,6 +405,11 @@ pub fn simulate(
         mean_torque_n_m: setup.t0,
         warnings,
         reference_channel: dt.reference_channel(),
+        mesh_frequencies_hz: dt
+            .mesh_frequency_names()
+            .into_iter()
+            .zip(dt.gearbox.mesh_frequencies_hz(o.rpm))
+            .collect(),
     })
 }
 

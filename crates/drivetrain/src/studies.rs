@@ -107,6 +107,10 @@ pub struct SpeedResult {
     /// The reference channel (θz of the gear on the generator's shaft).
     #[serde(default)]
     pub reference_channel: String,
+    /// The lowest natural frequencies of the simulated model (Hz; up to
+    /// [`SWEEP_MODES`]), for the crossings that explain the sweep's peaks.
+    #[serde(default)]
+    pub natural_frequencies_hz: Vec<f64>,
     /// Excitations used.
     pub excitation: String,
     /// Simulated time and skipped transient (s).
@@ -265,6 +269,10 @@ pub fn compute_parallel<T: Sync, K: Send>(
     results.into_iter().collect()
 }
 
+/// Natural frequencies stored with a sweep's speeds (the modes whose
+/// crossings with the mesh orders mark its plots).
+pub const SWEEP_MODES: usize = 12;
+
 /// Run (or resume) a sweep into `dir/speeds/`: speeds whose result file
 /// carries the same fingerprint are skipped, others refused (or with
 /// `force` recomputed). `key` is [`RunKey::new`] of the run.
@@ -297,8 +305,14 @@ pub fn sweep(
         .collect();
     let t0 = std::time::Instant::now();
     let (skipped, todo) = sort_existing(&sdir, &owned, key, &fingerprint, force)?;
+    let modes = if todo.is_empty() {
+        Vec::new()
+    } else {
+        crate::modal::modal(model, SWEEP_MODES.min(model.k.nrows()))?.frequencies_hz
+    };
     let one = |&rpm: &f64| -> Res<f64> {
-        let res = run_speed(dt, model, template, key, &fingerprint, rpm)?;
+        let mut res = run_speed(dt, model, template, key, &fingerprint, rpm)?;
+        res.natural_frequencies_hz.clone_from(&modes);
         let text = serde_json::to_string_pretty(&res)
             .map_err(|e| DrivetrainError::Model(e.to_string()))?;
         fe_core::output::write_atomic(&sdir.join(speed_file(rpm)), text.as_bytes())?;
@@ -334,6 +348,7 @@ fn run_speed(
         mesh_frequencies_hz: mf,
         mesh_frequency_names: dt.mesh_frequency_names(),
         reference_channel: dt.reference_channel(),
+        natural_frequencies_hz: Vec::new(),
         excitation: o.excitation.label(),
         duration_s: o.duration_s,
         skip_s: o.skip_s,
@@ -423,9 +438,10 @@ pub fn speed_files(dir: &Path) -> Vec<String> {
         .collect()
 }
 
-/// Write `sweep.csv` (rpm, mesh frequencies, every channel's amplitude)
-/// and the amplitude-against-speed plots of gear 4 and the sun in x, y and
-/// θz (the paper's Fig. 8) into `dir`.
+/// Write `sweep.csv` (rpm, mesh frequencies, every channel's amplitude),
+/// the amplitude-against-speed plots of gear 4 and the sun in x, y and θz
+/// (the paper's Fig. 8) with the crossing speeds that explain their peaks
+/// marked, and `sweep_peaks.csv` (those peaks and crossings) into `dir`.
 pub fn write_sweep(dir: &Path, results: &[SpeedResult]) -> Res<()> {
     let Some(first) = results.first() else {
         return Err(DrivetrainError::Config("no speed results to write".into()));
@@ -465,6 +481,8 @@ pub fn write_sweep(dir: &Path, results: &[SpeedResult]) -> Res<()> {
     if first.amplitudes.contains_key("sun.theta_z") {
         nodes.push("sun".into());
     }
+    let crossings = sweep_crossings(results);
+    let mut explained = Vec::new();
     for node in &nodes {
         let label = node;
         for (d, unit) in [("x", "m"), ("y", "m"), ("theta_z", "rad")] {
@@ -473,18 +491,48 @@ pub fn write_sweep(dir: &Path, results: &[SpeedResult]) -> Res<()> {
                 .iter()
                 .filter_map(|r| r.amplitudes.get(&ch).map(|a| (r.rpm, *a)))
                 .collect();
-            for ext in ["png", "svg"] {
-                fe_core::plot::LinePlot::new(
-                    &format!("{label} {d} amplitude against rotor speed"),
-                    "rotor speed (rpm)",
-                    &format!("amplitude ({unit})"),
-                )
-                .series(&ch, pts.clone())
-                .log_y(true)
-                .write(&dir.join(format!("sweep_{node}_{d}.{ext}")))?;
+            let peaks = explain_peaks(&ch, &pts, &crossings);
+            let mut plot = fe_core::plot::LinePlot::new(
+                &format!("{label} {d} amplitude against rotor speed"),
+                "rotor speed (rpm)",
+                &format!("amplitude ({unit})"),
+            )
+            .series(&ch, pts)
+            .log_y(true);
+            let mut marked: Vec<&Crossing> = Vec::new();
+            for c in peaks.iter().filter_map(|p| p.crossing.as_ref()) {
+                if !marked.contains(&c) {
+                    marked.push(c);
+                    plot = plot.mark(fe_core::plot::Mark::VLine {
+                        x: c.rpm,
+                        label: format!("mode {} × {}", c.mode, c.order),
+                    });
+                }
             }
+            for ext in ["png", "svg"] {
+                plot.write(&dir.join(format!("sweep_{node}_{d}.{ext}")))?;
+            }
+            explained.extend(peaks);
         }
     }
+    write_peaks(dir, &explained)
+}
+
+/// `sweep_peaks.csv`: every plotted curve's largest peaks and the crossing
+/// (mode, frequency, order, speed) that explains each, blank where none does.
+fn write_peaks(dir: &Path, peaks: &[ExplainedPeak]) -> Res<()> {
+    let mut s = String::from("channel,peak_rpm,amplitude,mode,frequency_hz,order,crossing_rpm\n");
+    for p in peaks {
+        s.push_str(&format!("{},{},{:e}", p.channel, p.rpm, p.amplitude));
+        match &p.crossing {
+            Some(c) => s.push_str(&format!(
+                ",{},{},{},{}\n",
+                c.mode, c.frequency_hz, c.order, c.rpm
+            )),
+            None => s.push_str(",,,,\n"),
+        }
+    }
+    fe_core::output::write_atomic(&dir.join("sweep_peaks.csv"), s.as_bytes())?;
     Ok(())
 }
 
@@ -515,7 +563,12 @@ pub struct Crossing {
 /// with their 2nd and 3rd harmonics.
 pub fn order_lines(dt: &Drivetrain) -> Res<Vec<OrderLine>> {
     let f = dt.gearbox.mesh_frequencies_hz(1.0);
-    let names = dt.mesh_frequency_names();
+    Ok(order_lines_of(&dt.mesh_frequency_names(), &f))
+}
+
+/// [`order_lines`] from the stages' mesh-frequency names and their mesh
+/// frequencies per rotor rpm (Hz/rpm).
+pub fn order_lines_of(names: &[String], hz_per_rpm: &[f64]) -> Vec<OrderLine> {
     let mut v = vec![
         OrderLine {
             name: "1P".into(),
@@ -526,7 +579,7 @@ pub fn order_lines(dt: &Drivetrain) -> Res<Vec<OrderLine>> {
             slope_hz_per_rpm: 3.0 / 60.0,
         },
     ];
-    for (name, &s) in names.iter().zip(&f) {
+    for (name, &s) in names.iter().zip(hz_per_rpm) {
         for h in 1..=3 {
             let n = if h == 1 {
                 name.to_string()
@@ -539,7 +592,74 @@ pub fn order_lines(dt: &Drivetrain) -> Res<Vec<OrderLine>> {
             });
         }
     }
-    Ok(v)
+    v
+}
+
+/// A peak of a sweep curve and the crossing (mode × mesh order) nearest to
+/// it, when one lies within [`explained_by`]'s window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExplainedPeak {
+    /// Channel.
+    pub channel: String,
+    /// Rotor speed of the peak (rpm).
+    pub rpm: f64,
+    /// Its amplitude (channel units).
+    pub amplitude: f64,
+    /// The crossing, if one explains the peak.
+    pub crossing: Option<Crossing>,
+}
+
+/// The crossing nearest to a peak at `rpm` among `crossings`, if it is
+/// within one sweep step `step` (rpm) or 1 % of the speed, whichever is
+/// larger: a resonance peak sits on the sweep's grid point nearest to its
+/// crossing (half a step), moved by the damped frequency shift (well under
+/// 1 % at the few per cent of critical damping of a drive train). A wider
+/// window would "explain" chance peaks: with twelve modes and nine orders
+/// the crossings are about 0.5 rpm apart.
+pub fn explained_by(rpm: f64, step: f64, crossings: &[Crossing]) -> Option<&Crossing> {
+    let window = step.max(0.01 * rpm);
+    crossings
+        .iter()
+        .filter(|c| (c.rpm - rpm).abs() <= window)
+        .min_by(|a, b| (a.rpm - rpm).abs().total_cmp(&(b.rpm - rpm).abs()))
+}
+
+/// The crossings of a sweep's stored natural frequencies with its mesh
+/// orders inside its speed range (empty for results without frequencies).
+fn sweep_crossings(results: &[SpeedResult]) -> Vec<Crossing> {
+    let (Some(first), Some(last)) = (results.first(), results.last()) else {
+        return Vec::new();
+    };
+    let per_rpm: Vec<f64> = first
+        .mesh_frequencies_hz
+        .iter()
+        .map(|f| f / first.rpm)
+        .collect();
+    let lines = order_lines_of(&first.mesh_frequency_names, &per_rpm);
+    let lines: Vec<OrderLine> = lines
+        .into_iter()
+        .filter(|l| !l.name.ends_with('P'))
+        .collect();
+    crossings(&first.natural_frequencies_hz, &lines, first.rpm, last.rpm)
+}
+
+/// The five largest peaks of `pts` (rpm, amplitude) of `channel` with the
+/// crossings that explain them.
+fn explain_peaks(channel: &str, pts: &[(f64, f64)], crossings: &[Crossing]) -> Vec<ExplainedPeak> {
+    let step = pts
+        .windows(2)
+        .map(|w| w[1].0 - w[0].0)
+        .fold(f64::INFINITY, f64::min);
+    peaks(pts)
+        .into_iter()
+        .take(5)
+        .map(|(rpm, amplitude)| ExplainedPeak {
+            channel: channel.into(),
+            rpm,
+            amplitude,
+            crossing: explained_by(rpm, step, crossings).cloned(),
+        })
+        .collect()
 }
 
 /// A mesh harmonic close to a natural frequency at one speed.

@@ -255,6 +255,15 @@ fn simulate_writes_a_complete_folder_and_one_json_object() {
     let header = header.lines().next().unwrap().to_string();
     assert!(header.starts_with("time_s,sun.x,"), "{header}");
     assert!(header.contains("mesh.planet3-ring.force"));
+    // the time plot and the spectrum with its mesh-harmonic marks
+    assert_eq!(common::assert_plots_readable(&out_dir), 2);
+    let spectrum = std::fs::read_to_string(out_dir.join("gear4_theta_z_spectrum.svg")).unwrap();
+    for mark in ["f_p", "f_e12", "2 f_e12", "f_e34"] {
+        assert!(
+            spectrum.contains(&format!(">\n{mark}\n</text>")),
+            "{mark} not marked"
+        );
+    }
 }
 
 fn sweep_cmd(out: &Path) -> Command {
@@ -303,6 +312,24 @@ fn interrupted_sweep_resumes_and_matches_an_uninterrupted_one() {
     assert_eq!(v["computed"].as_array().unwrap().len(), 9);
     let reference = speed_files(&full);
     assert_eq!(reference.len(), 9);
+    // six amplitude plots, their peaks with the crossings that explain them
+    assert_eq!(common::assert_plots_readable(&full), 6);
+    let peaks = std::fs::read_to_string(full.join("sweep_peaks.csv")).unwrap();
+    let mut explained = 0;
+    for row in peaks.lines().skip(1) {
+        let c: Vec<&str> = row.split(',').collect();
+        assert_eq!(c.len(), 7, "{row}");
+        if !c[6].is_empty() {
+            // within one 0.5 rpm step (or 1 % of the speed) of the peak
+            let (peak, at): (f64, f64) = (c[1].parse().unwrap(), c[6].parse().unwrap());
+            assert!((peak - at).abs() <= 0.5f64.max(0.01 * peak), "{row}");
+            explained += 1;
+        }
+    }
+    assert!(
+        explained > 0,
+        "no sweep peak explained by a crossing:\n{peaks}"
+    );
     // start again elsewhere and kill it (SIGKILL) once some speeds are done
     let part = dir.join("interrupted");
     let mut child = sweep_cmd(&part)
@@ -435,12 +462,15 @@ fn excitations_json_has_amplitudes_and_ranking() {
 
 #[test]
 fn campbell_lists_crossings() {
+    let dir = scratch("campbell");
     let v = json(
         &bin()
-            .args(["campbell", "--rpm", "5:20", "--json"])
+            .args(["campbell", "--rpm", "5:20", "--json", "--out"])
+            .arg(dir.join("c"))
             .output()
             .unwrap(),
     );
+    assert_eq!(common::assert_plots_readable(&dir.join("c")), 1);
     let cr = v["crossings"].as_array().unwrap();
     assert!(!cr.is_empty());
     for c in cr {

@@ -68,6 +68,7 @@ fn a_set_writes_every_component_and_resumes_after_a_kill() {
     assert!(comps.iter().any(|c| c["kind"] == "bearing"));
     assert!(full.join("lifetime.csv").is_file());
     assert!(full.join("lifetime_damage.png").is_file());
+    assert_eq!(common::assert_plots_readable(&full), 1);
     // the same command again computes nothing
     let again = json(&lifetime_cmd(&full).output().unwrap());
     assert!(strings(&again["computed"]).is_empty());

@@ -82,3 +82,72 @@ pub fn result_files(dir: &std::path::Path, sub: &str, prefix: &str) -> Vec<(Stri
     v.sort();
     v
 }
+
+/// Every SVG plot in `dir` is readable: the tick labels of each axis (the
+/// texts plotters right-aligns at one x, the y ticks, or centres at one y,
+/// the x ticks, in the tick font) are distinct, and the plot has at least
+/// two ticks on each of its axes. Returns how many plots were checked.
+pub fn assert_plots_readable(dir: &std::path::Path) -> usize {
+    use std::collections::BTreeMap;
+    let mut checked = 0;
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = e.path();
+        if path.extension().is_none_or(|x| x != "svg") {
+            continue;
+        }
+        let svg = std::fs::read_to_string(&path).unwrap().replace('\n', " ");
+        // (anchor, shared coordinate, font size) -> labels
+        let mut axes: BTreeMap<(String, String, String), Vec<String>> = BTreeMap::new();
+        for t in svg.split("<text").skip(1) {
+            let Some(end) = t.find('>') else { continue };
+            let (attrs, rest) = (&t[..end], &t[end + 1..]);
+            let Some(close) = rest.find("</text>") else {
+                continue;
+            };
+            let attr = |name: &str| -> String {
+                attrs
+                    .split(&format!(" {name}=\""))
+                    .nth(1)
+                    .and_then(|v| v.split('"').next())
+                    .unwrap_or("")
+                    .to_string()
+            };
+            let anchor = attr("text-anchor");
+            if attrs.contains("rotate(") {
+                continue; // the y-axis description
+            }
+            let shared = match anchor.as_str() {
+                "end" => attr("x"),
+                "middle" => attr("y"),
+                _ => continue,
+            };
+            let label = rest[..close].trim();
+            if label.is_empty() {
+                continue; // plotters' blank labels between categories
+            }
+            axes.entry((anchor, shared, attr("font-size")))
+                .or_default()
+                .push(label.to_string());
+        }
+        let ticks: Vec<&Vec<String>> = axes.values().filter(|v| v.len() >= 2).collect();
+        for labels in &ticks {
+            let mut s = labels.to_vec();
+            s.sort();
+            s.dedup();
+            assert_eq!(
+                s.len(),
+                labels.len(),
+                "{}: repeated tick labels {labels:?}",
+                path.display()
+            );
+        }
+        let has = |a: &str| axes.iter().any(|(k, v)| k.0 == a && v.len() >= 2);
+        assert!(
+            has("end") && has("middle"),
+            "{}: an axis without ticks: {axes:?}",
+            path.display()
+        );
+        checked += 1;
+    }
+    checked
+}

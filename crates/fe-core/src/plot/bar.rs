@@ -70,15 +70,10 @@ impl BarChart {
                 self.title
             )));
         }
-        let lo = pos
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
-            .log10()
-            .floor();
-        let hi = pos.iter().copied().fold(0.0, f64::max).log10().ceil();
-        let hi = hi.max(lo + 1.0);
-        Ok((10f64.powf(lo.max(hi - MAX_DECADES)), 10f64.powf(hi)))
+        let lo = pos.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = pos.iter().copied().fold(0.0, f64::max);
+        let (lo, hi) = super::ticks::decade_range(lo, hi);
+        Ok((lo.max(hi * 10f64.powf(-MAX_DECADES)), hi))
     }
 
     /// Write the chart; `.svg` gives SVG, `.png` PNG. Written atomically.

@@ -97,6 +97,39 @@ pub enum Mark {
     },
 }
 
+/// Label row (0 = top) of every [`Mark::VLine`] of `marks`, in their
+/// order: labels are taken left to right by pixel position `px(x)` and go
+/// into the first row where they do not overlap the previous label (width
+/// estimated at 7 px per character of the 12 px font, plus a gap).
+fn vline_label_rows(marks: &[Mark], px: impl Fn(f64) -> i32) -> Vec<usize> {
+    let lines: Vec<(i32, usize)> = marks
+        .iter()
+        .filter_map(|m| match m {
+            Mark::VLine { x, label } => Some((px(*x), label.chars().count())),
+            Mark::Band { .. } => None,
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..lines.len()).collect();
+    order.sort_by_key(|&i| lines[i].0);
+    let mut row_end: Vec<i32> = Vec::new();
+    let mut rows = vec![0; lines.len()];
+    for i in order {
+        let (x, n) = lines[i];
+        let row = row_end
+            .iter()
+            .position(|&end| end < x)
+            .unwrap_or(row_end.len());
+        let end = x + 7 * n as i32 + 6;
+        if row == row_end.len() {
+            row_end.push(end);
+        } else {
+            row_end[row] = end;
+        }
+        rows[i] = row;
+    }
+    rows
+}
+
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Legend {
@@ -263,7 +296,10 @@ impl LinePlot {
         };
         let xr = pad(xr);
         let mut yr = pad(yr);
-        if !self.log_y {
+        if self.log_y {
+            // whole decades (see decade_range)
+            yr = ticks::decade_range(yr.0, yr.1);
+        } else {
             let d = 0.05 * (yr.1 - yr.0);
             yr = (yr.0 - d, yr.1 + d);
         }
@@ -480,6 +516,8 @@ impl LinePlot {
             (r.start, r.end)
         };
         let grey = RGBColor(120, 120, 120);
+        let rows = vline_label_rows(&self.marks, |x| chart.backend_coord(&(x, yhi)).0);
+        let mut vline = 0;
         for m in &self.marks {
             match m {
                 Mark::Band { x0, x1, .. } => {
@@ -499,12 +537,14 @@ impl LinePlot {
                             grey.stroke_width(1),
                         ))
                         .map_err(|e| self.err(&e))?;
+                    let row = rows.get(vline).copied().unwrap_or(0);
+                    vline += 1;
+                    let font = (FAMILY, 12).into_font().color(&grey);
                     chart
-                        .draw_series(std::iter::once(Text::new(
-                            label.clone(),
-                            (*x, yhi),
-                            (FAMILY, 12).into_font().color(&grey),
-                        )))
+                        .draw_series(std::iter::once(
+                            EmptyElement::at((*x, yhi))
+                                + Text::new(label.clone(), (2, 2 + 14 * row as i32), font),
+                        ))
                         .map_err(|e| self.err(&e))?;
                 }
             }
@@ -715,6 +755,8 @@ mod tests {
             ("tiny", wave(0.0, 3e-9), false),
             ("offset", wave(1000.0, 1e-4), false),
             ("spectrum", wave(1e-6, 9.9e-7), true),
+            // a sweep amplitude inside one decade (1.6e-7 … 5.4e-7) on a log axis
+            ("narrow-log", wave(3.5e-7, 1.9e-7), true),
         ];
         for (name, pts, log) in cases {
             let p = LinePlot::new(name, "time (s)", "θz (rad)")
@@ -722,6 +764,10 @@ mod tests {
                 .log_y(log);
             let ticks = p.ticks().unwrap();
             assert!(unique(&ticks.x) && unique(&ticks.y), "{name}: {ticks:?}");
+            assert!(
+                ticks.x.len() >= 2 && ticks.y.len() >= 2,
+                "{name}: {ticks:?}"
+            );
             let path = dir.join(format!("{name}.svg"));
             p.write(&path).unwrap();
             let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());

@@ -187,6 +187,24 @@ fn superscript(n: i32) -> String {
     s
 }
 
+/// The whole-decade range `[10^⌊log₁₀ lo⌋, 10^⌈log₁₀ hi⌉]` of a log axis
+/// showing `lo..hi` (both > 0), at least one decade. A log axis inside one
+/// decade would carry no labelled tick (plotters labels the powers of ten);
+/// a range of exactly one decade ends a part in 10⁹ below its upper power
+/// of ten, because plotters' light ticks `10^k (1 + i)` for i = 1…9 would
+/// otherwise put the ninth on top of the next bold tick `10^(k+1)` and
+/// draw its label twice.
+pub(crate) fn decade_range(lo: f64, hi: f64) -> (f64, f64) {
+    let a = lo.log10().floor();
+    let b = hi.log10().ceil().max(a + 1.0);
+    let top = 10f64.powf(b);
+    if b - a <= 1.0 {
+        (10f64.powf(a), top * (1.0 - 1e-9))
+    } else {
+        (10f64.powf(a), top)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

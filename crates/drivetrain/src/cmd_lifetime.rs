@@ -10,7 +10,7 @@ use clap::{Args, Subcommand};
 use drivetrain::config::LoadedConfig;
 use drivetrain::lifetime::{LifetimeResult, LifetimeSpec, WindBins, collect, merge, run};
 use drivetrain::limits::{Estimate, ModelSize};
-use drivetrain::model::{Drivetrain, ModelKind};
+use drivetrain::model::ModelKind;
 use drivetrain::output::{OutputDir, spec};
 use drivetrain::simulate::{ExcitationSet, SimOptions};
 
@@ -242,8 +242,8 @@ fn set_cmd(a: &SetArgs) -> Result<()> {
     fe_core::output::claim(&a.out, &s)?;
     std::fs::create_dir_all(a.out.join("cases"))?;
     s.manifest(lifetime_outputs(&a.out)).write(&a.out)?;
-    let dt = Drivetrain::build(&cfg)?;
-    let model = dt.model(ModelKind::Reduced)?;
+    let dt = crate::build_drivetrain(&cfg)?;
+    let model = crate::linear_model(&dt, ModelKind::Reduced)?;
     let bar = if a.quiet || a.json {
         indicatif::ProgressBar::hidden()
     } else {

@@ -17,6 +17,7 @@ use drivetrain::FeModel;
 use drivetrain::config::LoadedConfig;
 use drivetrain::fingerprint::RunKey;
 use drivetrain::limits::{Estimate, ModelSize};
+use drivetrain::model::cache::ReductionCache;
 use drivetrain::model::{Drivetrain, ModelKind};
 use drivetrain::output::{OutputDir, SeriesFormat, spec};
 use drivetrain::simulate::{ExcitationSet, SimOptions};
@@ -113,6 +114,8 @@ mod cmd_rainflow;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    cache: CacheArgs,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -157,6 +160,51 @@ enum Command {
     /// ISO 6336 gear damage and ISO 281 bearing life over the design life.
     /// `lifetime merge DIR...` joins shards.
     Lifetime(cmd_lifetime::LifetimeCmd),
+}
+
+/// Where the Craig–Bampton reductions of the reduced model are cached
+/// (every command that builds one; docs in `drivetrain::model::cache`).
+#[derive(Args)]
+struct CacheArgs {
+    /// Neither read nor write the reduction cache.
+    #[arg(long, global = true)]
+    no_cache: bool,
+    /// Folder of the reduction cache (default: $FLEXDRIVE_CACHE_DIR, else
+    /// $XDG_CACHE_HOME/flexdrive/reductions, else
+    /// ~/.cache/flexdrive/reductions).
+    #[arg(long, global = true, value_name = "DIR")]
+    cache_dir: Option<PathBuf>,
+}
+
+impl CacheArgs {
+    fn policy(&self) -> ReductionCache {
+        if self.no_cache {
+            return ReductionCache::Off;
+        }
+        match self.cache_dir.clone().or_else(ReductionCache::default_dir) {
+            Some(d) => ReductionCache::Dir(d),
+            None => ReductionCache::Off,
+        }
+    }
+}
+
+/// The command line's cache policy, set once in [`run`].
+static CACHE: std::sync::OnceLock<ReductionCache> = std::sync::OnceLock::new();
+
+/// Build the drive train of `cfg` with the command line's reduction cache.
+fn build_drivetrain(cfg: &LoadedConfig) -> Result<Drivetrain> {
+    let cache = CACHE.get().cloned().unwrap_or_default();
+    Ok(Drivetrain::build(cfg)?.with_cache(cache))
+}
+
+/// The `kind` model of `dt`; cache entries found unusable (rebuilt) or not
+/// written are reported on stderr.
+fn linear_model(dt: &Drivetrain, kind: ModelKind) -> Result<drivetrain::model::LinearModel> {
+    let m = dt.model(kind)?;
+    for p in &m.cache.problems {
+        eprintln!("warning: {p}");
+    }
+    Ok(m)
 }
 
 /// The arguments of `drivetrain run`.
@@ -426,6 +474,7 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let _ = CACHE.set(cli.cache.policy());
     match cli.command {
         Command::Rainflow(args) => cmd_rainflow::run(args),
         Command::Lifetime(c) => c.run(),
@@ -634,7 +683,7 @@ impl SimulateCmd {
         }
         .apply(&mut o);
         let dir = check_simulation(&cfg, kind, &o, out, force)?;
-        let dt = Drivetrain::build(&cfg)?;
+        let dt = build_drivetrain(&cfg)?;
         let dir = dir.map(|d| (d, format.as_slice()));
         simulate_cmd(&dt, kind, &o, dir, json, quiet).map(|_| ())
     }
@@ -787,7 +836,7 @@ fn compute_modal(
 ) -> Result<Vec<ModalRun>> {
     let mut results = Vec::new();
     for k in kinds {
-        let lm = dt.model(*k)?;
+        let lm = linear_model(dt, *k)?;
         if modes > lm.k.nrows() {
             bail!(
                 "--modes {modes}: the {} model has only {} coordinates",
@@ -832,7 +881,7 @@ fn modal_cmd(
         Some(p) => Some(OutputDir::create(p, spec("--vtk", "modal", force))?),
         None => None,
     };
-    let dt = Drivetrain::build(&cfg)?;
+    let dt = build_drivetrain(&cfg)?;
     let results = compute_modal(&dt, &kinds, modes, vdir.as_ref())?;
     if let Some(d) = vdir {
         let p = d.finish()?;
@@ -898,7 +947,7 @@ fn gears_cmd(config: Option<&Path>, rpm: Option<f64>, json: bool) -> Result<()> 
     let cfg = LoadedConfig::load(config)?;
     let rpm = rpm.unwrap_or(cfg.model.turbine.rated_rotor_speed_rpm);
     drivetrain::checks::positive("--rpm", rpm, 1000.0).map_err(anyhow::Error::msg)?;
-    let dt = Drivetrain::build(&cfg)?;
+    let dt = build_drivetrain(&cfg)?;
     let doc = drivetrain::summary::gears_json(&dt, rpm);
     if json {
         outln!("{doc}");
@@ -949,7 +998,7 @@ fn simulate_cmd(
     json: bool,
     quiet: bool,
 ) -> Result<serde_json::Value> {
-    let model = dt.model(kind)?;
+    let model = linear_model(dt, kind)?;
     let bar = if quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -1056,7 +1105,7 @@ fn run_main_job(
     o.validate_with(&gearbox(&cfg.model)?)?;
     Estimate::simulate(&ModelSize::of(&cfg)?, &cfg.model, ModelKind::Reduced, &o).check()?;
     let dir = OutputDir::create(out, s)?;
-    let dt = Drivetrain::build(&cfg)?;
+    let dt = build_drivetrain(&cfg)?;
     let modal = compute_modal(&dt, &kinds, 12, None)?;
     outln!("== modal analysis (reduced model) ==");
     print_modal(&modal, false)?;
@@ -1143,8 +1192,8 @@ fn sweep_cmd(cfg: &LoadedConfig, o: &SimOptions, a: &SweepArgs) -> Result<()> {
     let key = RunKey::new(&cfg.model, o)?;
     let fingerprint = key.fingerprint()?;
     let s = claim_sweep(&a.out, &fingerprint, a.force)?;
-    let dtm = Drivetrain::build(cfg)?;
-    let model = dtm.model(ModelKind::Reduced)?;
+    let dtm = build_drivetrain(cfg)?;
+    let model = linear_model(&dtm, ModelKind::Reduced)?;
     let bar = if a.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -1235,8 +1284,8 @@ fn campbell_cmd(
         Some(p) => Some(OutputDir::create(p, spec("--out", "campbell", force))?),
         None => None,
     };
-    let dt = Drivetrain::build(&cfg)?;
-    let model = dt.model(ModelKind::Reduced)?;
+    let dt = build_drivetrain(&cfg)?;
+    let model = linear_model(&dt, ModelKind::Reduced)?;
     let a = drivetrain::modal::modal(&model, modes)?;
     let lines = order_lines(&dt)?;
     let cr = crossings(&a.frequencies_hz, &lines, range.start, range.end);
@@ -1393,8 +1442,8 @@ fn excitations_cmd(
         Some(p) => Some(OutputDir::create(p, spec("--out", "excitations", force))?),
         None => None,
     };
-    let dt = Drivetrain::build(&cfg)?;
-    let model = dt.model(ModelKind::Reduced)?;
+    let dt = build_drivetrain(&cfg)?;
+    let model = linear_model(&dt, ModelKind::Reduced)?;
     let mut sources: Vec<(String, ExcitationSet)> = ExcitationSet::NAMES
         .iter()
         .map(|n| Ok((n.to_string(), ExcitationSet::parse(n)?)))

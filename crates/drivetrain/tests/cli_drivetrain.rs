@@ -686,3 +686,75 @@ fn gmsh_carrier_without_thicknesses_is_refused() {
         "shell_sections: only for a user mesh",
     );
 }
+
+#[test]
+fn reduction_cache_is_reused_and_bad_entries_are_rebuilt() {
+    let dir = scratch("cache");
+    let cache = dir.join("cache");
+    let modal = |extra: &[&str]| {
+        let out = bin()
+            .args(["modal", "--modes", "12", "--json", "--cache-dir"])
+            .arg(&cache)
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        (json(&out)["frequencies_hz"].clone(), err)
+    };
+    let entries = || -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(&cache)
+            .map(|r| r.flatten().map(|e| e.path()).collect())
+            .unwrap_or_default();
+        v.sort();
+        v
+    };
+    // --no-cache neither reads nor writes
+    let (uncached, _) = modal(&["--no-cache"]);
+    assert!(entries().is_empty());
+    // first run: carrier, ring and system reductions stored
+    let (first, err) = modal(&[]);
+    assert_eq!(first, uncached, "a stored reduction is the computed one");
+    assert!(err.is_empty(), "{err}");
+    let files = entries();
+    assert_eq!(files.len(), 3, "{files:?}");
+    // second run: read back, the same frequencies to the last bit
+    let stamp: Vec<_> = files
+        .iter()
+        .map(|f| std::fs::metadata(f).unwrap().modified().unwrap())
+        .collect();
+    let (again, err) = modal(&[]);
+    assert_eq!(again, first);
+    assert!(err.is_empty(), "{err}");
+    for (f, t) in files.iter().zip(&stamp) {
+        assert_eq!(
+            std::fs::metadata(f).unwrap().modified().unwrap(),
+            *t,
+            "rewritten"
+        );
+    }
+    // a corrupted entry (one flipped byte) is detected, reported and rebuilt
+    let mut bytes = std::fs::read(&files[0]).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x01;
+    std::fs::write(&files[0], &bytes).unwrap();
+    let (rebuilt, err) = modal(&[]);
+    assert_eq!(rebuilt, first);
+    assert!(
+        err.contains("warning: cache entry") && err.contains("rebuilt"),
+        "{err}"
+    );
+    assert_eq!(entries(), files);
+    let (_, err) = modal(&[]);
+    assert!(err.is_empty(), "the rebuilt entry is sound: {err}");
+    // a stale entry (another reduction's file under this key) likewise
+    std::fs::copy(&files[1], &files[0]).unwrap();
+    let (_, err) = modal(&[]);
+    assert!(err.contains("holds the entry of key"), "{err}");
+    // a changed description gives new keys, never the old entries
+    let text = default_text().replace("plate_thickness_m = 0.07", "plate_thickness_m = 0.071");
+    let cfg = dir.join("thicker.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let (thicker, _) = modal(&["--config", cfg.to_str().unwrap()]);
+    assert_ne!(thicker, first);
+    assert_eq!(entries().len(), 5, "a new carrier and system entry");
+}

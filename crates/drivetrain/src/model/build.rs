@@ -180,6 +180,7 @@ impl Drivetrain {
             components,
             dofs,
             beams,
+            cache: super::cache::ReductionCache::Off,
         })
     }
 }

@@ -44,7 +44,7 @@
 use std::collections::BTreeMap;
 
 use cms::mpc::ConstrainedComponent;
-use cms::{CbOptions, CraigBampton, Part, ReducedSystem, ReductionJob, reduce_all};
+use cms::{CbOptions, CraigBampton, Part, ReducedSystem, ReductionJob};
 use fe_core::mesh::Mesh;
 use fe_core::{CscMatrix, DofMap, Element, Substructure};
 use gear_mesh::MeshElement;
@@ -55,6 +55,7 @@ use crate::error::DrivetrainError;
 use crate::topology::Gearbox;
 
 mod build;
+pub mod cache;
 mod components;
 mod registry;
 
@@ -292,6 +293,9 @@ pub struct LinearModel {
     pub mesh_alpha: Vec<Vec<(usize, f64)>>,
     /// Seconds spent building (reductions included).
     pub build_seconds: f64,
+    /// What the reduction cache did (hits, stored entries, entries
+    /// rebuilt); empty for the full model and without a cache.
+    pub cache: cache::CacheReport,
     /// What is needed to recover the shapes of every node from the model's
     /// coordinates.
     pub recovery: Recovery,
@@ -400,6 +404,9 @@ pub struct Drivetrain {
     dofs: DofMap,
     /// Beam elements of the shafts (system node pairs).
     pub beams: Vec<[usize; 2]>,
+    /// Where the reduced model's Craig–Bampton reductions are cached
+    /// ([`cache`]; off unless set with [`Drivetrain::with_cache`]).
+    pub cache: cache::ReductionCache,
 }
 
 impl std::fmt::Debug for Drivetrain {
@@ -730,6 +737,7 @@ impl Drivetrain {
             mass_influence,
             mesh_alpha,
             build_seconds: t0.elapsed().as_secs_f64(),
+            cache: cache::CacheReport::default(),
         })
     }
 
@@ -751,7 +759,8 @@ impl Drivetrain {
                 }),
             })
             .collect();
-        let cbs: Vec<CraigBampton> = reduce_all(&jobs)
+        let mut report = cache::CacheReport::default();
+        let cbs: Vec<CraigBampton> = cache::reduce_all_cached(&self.cache, &jobs, &mut report)
             .into_iter()
             .zip(&self.components)
             .map(|(res, c)| {
@@ -779,11 +788,13 @@ impl Drivetrain {
                 }
             }
         }
-        let cb = CraigBampton::reduce(
+        let cb = cache::reduce_cached(
+            &self.cache,
             &sys.k,
             &sys.m,
             &boundary,
             &CbOptions::with_modes(r.system_modes),
+            &mut report,
         )
         .map_err(|source| DrivetrainError::Reduction {
             context: "system reduction".into(),
@@ -835,7 +846,14 @@ impl Drivetrain {
             mass_influence,
             mesh_alpha,
             build_seconds: t0.elapsed().as_secs_f64(),
+            cache: report,
         })
+    }
+
+    /// Use `cache` for the reductions of [`Drivetrain::reduced_model`].
+    pub fn with_cache(mut self, cache: cache::ReductionCache) -> Self {
+        self.cache = cache;
+        self
     }
 
     /// Build the requested model.

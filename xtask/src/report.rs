@@ -377,6 +377,50 @@ pub fn lifetime_report(v: &Values) -> String {
     s
 }
 
+/// Mesh-frequency names of li2019's stages, for the report's tables.
+const LI2019_MESH_NAMES: [&str; 3] = ["f_p", "f_e12", "f_e34"];
+
+/// Modes within 2 % of a mesh harmonic at the rated speed (from the
+/// studies case's `near*` values).
+fn near_section(c: &Ctx<'_>, s: &mut String) {
+    let n = c.studies("near_count").unwrap_or(0.0) as usize;
+    s.push_str(
+        "## Modes on mesh harmonics at the rated speed
+
+",
+    );
+    if n == 0 {
+        s.push_str("No harmonic 1-5 of a mesh frequency lies within 2 % of one of the first 30 natural frequencies at 17.2 rpm.
+
+");
+        return;
+    }
+    s.push_str(&format!("{n} mesh harmonics (1-5 of each stage) lie within 2 % of one of our first 30 natural frequencies at the rated 17.2 rpm. Their responses depend on the damping, which the paper does not state, more than any other response of the model (the TVMS response's 2 f_e12 line is one of them).
+
+| mode | natural frequency (Hz) | harmonic | harmonic (Hz) | gap |\n|---|---|---|---|---|\n"));
+    for k in 1..=n {
+        let q = |x: &str| c.studies(&format!("near{k}_{x}"));
+        let name = q("stage")
+            .and_then(|s| LI2019_MESH_NAMES.get(s as usize))
+            .copied()
+            .unwrap_or("?");
+        let h = q("harmonic").unwrap_or(f64::NAN);
+        let harmonic = if h == 1.0 {
+            name.to_string()
+        } else {
+            format!("{h} {name}")
+        };
+        s.push_str(&format!(
+            "| {} | {} | {harmonic} | {} | {} % |\n",
+            q("mode").map_or("?".into(), |m| format!("{m:.0}")),
+            f(q("frequency_hz")),
+            f(q("harmonic_hz")),
+            f(q("gap").map(|g| 100.0 * g))
+        ));
+    }
+    s.push('\n');
+}
+
 /// The paper-comparison section of the report: for every table and figure
 /// of Li et al. (2019) our value beside the paper's, the error and the
 /// explanation where they differ, every stated result computed from `v`.
@@ -406,6 +450,7 @@ pub fn paper_report(
         sweep_sentence(v),
         plots.display()
     ));
+    near_section(&c, &mut s);
     table5_section(&c, &mut s);
     s.push_str("## Table 4: amplitudes under platform heave (absolute; m and rad)\n\n| gear | quantity | paper | flexdrive |\n|---|---|---|---|\n");
     for (g, vals) in c.table("table4_heave_amplitudes") {

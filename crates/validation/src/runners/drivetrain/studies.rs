@@ -251,6 +251,7 @@ fn sweep_checks(
         out.insert(format!("sweep_peak{}_rpm", k + 1), *rpm);
         out.insert(format!("sweep_peak{}_offset_rpm", k + 1), off);
     }
+    near_coincidence_values(dt, &modes.frequencies_hz, out);
     let cr_rpm: Vec<f64> = cr.iter().map(|c| c.rpm).collect();
     let p = null_fraction(&cr_rpm, inp.peak_tolerance_rpm, range.start, range.end);
     out.insert("sweep_peaks_found".into(), top.len() as f64);
@@ -276,6 +277,37 @@ fn sweep_checks(
         null_p_mean_at_most(&interior, offsets.len(), mean),
     );
     Ok((pts, results))
+}
+
+/// The mesh harmonics 1–5 within 2 % of one of `modes` (Hz) at the rated
+/// speed (issue of the near-coincidences: those responses depend on the
+/// unstated damping more than any other), reported, not checked:
+/// `near_count`, and per coincidence k (1-based, in the order of
+/// [`drivetrain::studies::near_coincidences`]) `near{k}_mode`,
+/// `near{k}_frequency_hz`, `near{k}_stage` (0-based), `near{k}_harmonic`
+/// (the multiple h), `near{k}_harmonic_hz` and `near{k}_gap` (relative).
+fn near_coincidence_values(dt: &Drivetrain, modes: &[f64], out: &mut Out) {
+    let rated = dt.config.turbine.rated_rotor_speed_rpm;
+    let names = dt.mesh_frequency_names();
+    let near = drivetrain::studies::near_coincidences(dt, modes, rated, 5, 0.02);
+    out.insert("near_count".into(), near.len() as f64);
+    for (k, c) in near.iter().enumerate() {
+        let (h, name) = match c.harmonic.split_once(' ') {
+            Some((h, n)) => (h.parse::<f64>().unwrap_or(f64::NAN), n),
+            None => (1.0, c.harmonic.as_str()),
+        };
+        let stage = names
+            .iter()
+            .position(|n| n == name)
+            .map_or(f64::NAN, |s| s as f64);
+        let q = |x: &str| format!("near{}_{x}", k + 1);
+        out.insert(q("mode"), c.mode as f64);
+        out.insert(q("frequency_hz"), c.frequency_hz);
+        out.insert(q("stage"), stage);
+        out.insert(q("harmonic"), h);
+        out.insert(q("harmonic_hz"), c.harmonic_hz);
+        out.insert(q("gap"), c.gap);
+    }
 }
 
 /// Every excitation alone and all together (in parallel).

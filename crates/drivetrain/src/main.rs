@@ -634,10 +634,7 @@ fn check_simulation(
     out: Option<PathBuf>,
     force: bool,
 ) -> Result<Option<OutputDir>> {
-    o.validate_with(&gearbox(&cfg.model)?)?;
-    drivetrain::simulate::check_mean_wind(&cfg.model, o.mean_wind_m_s)?;
-    let size = ModelSize::of(cfg)?;
-    Estimate::simulate(&size, &cfg.model, kind, o).check()?;
+    drivetrain::api::check_simulation(cfg, kind, o)?;
     let mut s = spec("--out", "simulate", force);
     s.compatible.push("run".into());
     Ok(match out {
@@ -754,11 +751,7 @@ fn model_kinds(model: ModelArg) -> Vec<ModelKind> {
 
 /// Check the options of a modal analysis and its resource estimate.
 fn check_modal(cfg: &LoadedConfig, kinds: &[ModelKind], modes: usize) -> Result<()> {
-    let size = ModelSize::of(cfg)?;
-    for k in kinds {
-        Estimate::modal(&size, &cfg.model, *k, modes).check()?;
-    }
-    Ok(())
+    Ok(drivetrain::api::check_modal(cfg, kinds, modes)?)
 }
 
 type ModalRun = (f64, drivetrain::modal::ModalAnalysis);
@@ -773,14 +766,7 @@ fn compute_modal(
     let mut results = Vec::new();
     for k in kinds {
         let lm = dt.model(*k)?;
-        if modes > lm.k.nrows() {
-            bail!(
-                "--modes {modes}: the {} model has only {} coordinates",
-                k.name(),
-                lm.k.nrows()
-            );
-        }
-        let a = drivetrain::modal::modal(&lm, modes)?;
+        let a = drivetrain::api::modal(&lm, modes, "--modes")?;
         if let Some(d) = vdir {
             let mesh = dt.visual_mesh();
             let mut fields = Vec::new();
@@ -946,12 +932,11 @@ fn simulate_cmd(
         b.set_message(format!("simulating {} s ({})", o.duration_s, kind.name()));
         b
     };
-    let r = drivetrain::simulate::simulate(dt, &model, o, &mut |f| {
+    let run = drivetrain::api::simulate(dt, &model, o, &mut |f| {
         bar.set_position((f * 1000.0) as u64)
     })?;
     bar.finish_and_clear();
-    let (sums, spectra) = drivetrain::output::summaries(&r, o.skip_s)?;
-    let summary = drivetrain::summary::simulation_json(kind, o, &r, model.build_seconds, &sums)?;
+    let (r, sums, spectra, summary) = (run.result, run.channels, run.spectra, run.summary);
     if let Some(d) = dir {
         drivetrain::output::write_run(&d, &r, &spectra, &summary)?;
         let fatigue = drivetrain::rating::evaluate(dt, &r, o)?;
@@ -1105,17 +1090,11 @@ fn claim_sweep(out: &Path, fingerprint: &str, force: bool) -> Result<fe_core::ou
 }
 
 fn sweep_cmd(cfg: &LoadedConfig, o: &SimOptions, a: &SweepArgs) -> Result<()> {
-    use drivetrain::studies::{check_speeds, collect, sweep, write_sweep};
+    use drivetrain::studies::{collect, sweep, write_sweep};
     let speeds = a.range.speeds();
-    check_speeds(&gearbox(&cfg.model)?, o, &speeds)?;
     let owned = speeds.len().div_ceil(a.shard.1).max(1);
     let jobs = drivetrain::limits::jobs(a.jobs, owned);
-    let size = ModelSize::of(cfg)?;
-    let mut fast = o.clone();
-    fast.rpm = speeds.iter().copied().fold(0.0, f64::max);
-    let one = Estimate::simulate(&size, &cfg.model, ModelKind::Reduced, &fast);
-    let build = Estimate::build(&size, &cfg.model, ModelKind::Reduced);
-    Estimate::parallel(&one, &build, owned, jobs).check()?;
+    drivetrain::api::check_sweep(cfg, o, &speeds, owned, jobs)?;
     let key = RunKey::new(&cfg.model, o)?;
     let fingerprint = key.fingerprint()?;
     let s = claim_sweep(&a.out, &fingerprint, a.force)?;

@@ -149,13 +149,18 @@ impl Model {
         duration: Option<f64>,
         dt: Option<f64>,
         rpm: Option<f64>,
-        seed: Option<u64>,
+        seed: Option<i128>,
         wind: Option<f64>,
         model: &str,
         progress: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let kind = model_kind(model)?;
         let set = ExcitationSet::parse(excitation).map_err(to_py)?;
+        let seed = seed
+            .map(|s| {
+                u64::try_from(s).map_err(|_| py_err(format!("seed = {s}: outside 0 … 2^64 − 1")))
+            })
+            .transpose()?;
         let mut o = SimOptions::from_config(&self.cfg.model, set);
         SimOverrides {
             duration_s: duration,

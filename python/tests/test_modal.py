@@ -1,0 +1,30 @@
+"""Modal analysis against `drivetrain modal --json`."""
+
+import numpy as np
+
+from conftest import assert_close, cli_json
+
+
+def test_twelve_reduced_frequencies_agree_with_the_cli(model):
+    m = model.modal(12)
+    cli = cli_json("modal", "--modes", "12")
+    assert m.model == "reduced" and cli["model"] == "reduced"
+    assert m.frequencies.shape == (12,)
+    assert m.frequencies.dtype == np.float64
+    assert np.all(np.diff(m.frequencies) >= 0) and m.frequencies[0] > 0
+    np.testing.assert_allclose(m.frequencies, cli["frequencies_hz"], rtol=1e-12, atol=0)
+    assert m.dofs == cli["dofs"]
+    assert_close(m.summary, cli)
+
+
+def test_mode_shapes(model):
+    m = model.modal(12)
+    assert m.shapes.shape == (12, len(m.shape_dofs))
+    assert np.all(np.diff(m.shape_dofs) > 0)
+    # every mode moves something
+    assert np.all(np.abs(m.shapes).max(axis=1) > 0)
+
+
+def test_default_is_twelve_reduced(model):
+    m = model.modal()
+    assert len(m.frequencies) == 12 and m.model == "reduced"

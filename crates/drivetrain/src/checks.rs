@@ -75,6 +75,13 @@ pub fn count(name: &str, v: u64, lo: u64, hi: u64) -> Check {
 const MAX_LENGTH_M: f64 = 1e3;
 /// Largest stiffness (N/m, N·m/rad).
 const MAX_STIFFNESS: f64 = 1e15;
+/// Least torsional stiffness of a spring generator boundary (N·m/rad):
+/// electromagnetic stiffnesses are 10⁴–10⁷ N·m/rad on the high-speed
+/// shaft; a softer spring holds the mean torque only by twisting through
+/// tens of radians (10⁻⁹ N·m/rad twisted li2019's spring by 10¹² rad, which
+/// the integrator's divergence guard stops), a free shaft is
+/// `boundary = "free"`.
+const MIN_GENERATOR_STIFFNESS: f64 = 1e2;
 /// Smallest shell thickness relative to the component's radius (–).
 pub const MIN_SHELL_THICKNESS_RATIO: f64 = 1e-3;
 /// Largest mass or inertia (kg, kg·m²).
@@ -653,11 +660,15 @@ impl GeneratorConfig {
         within("generator.z_m", self.z_m, -MAX_LENGTH_M, MAX_LENGTH_M)?;
         within("generator.inertia_kgm2", self.inertia_kgm2, 0.0, MAX_MASS)?;
         if self.boundary == TorsionBoundary::Spring {
-            positive(
+            within(
                 "generator.torsional_stiffness_n_m_per_rad",
                 self.torsional_stiffness_n_m_per_rad,
+                MIN_GENERATOR_STIFFNESS,
                 MAX_STIFFNESS,
-            )?;
+            )
+            .map_err(|m| {
+                format!("{m} (for a generator that does not hold the shaft, boundary = \"free\")")
+            })?;
         } else {
             within(
                 "generator.torsional_stiffness_n_m_per_rad",

@@ -95,6 +95,13 @@ class Modal:
     shape_dofs: np.ndarray
     summary: Dict[str, Any] = field(repr=False)
 
+    def __repr__(self) -> str:
+        freqs = ", ".join(f"{f:.3f}" for f in self.frequencies)
+        return (
+            f"Modal({self.model} model, {self.dofs} coordinates, "
+            f"{len(self.frequencies)} modes: [{freqs}] Hz)"
+        )
+
 
 @dataclass(frozen=True)
 class Simulation:

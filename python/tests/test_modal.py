@@ -28,3 +28,11 @@ def test_mode_shapes(model):
 def test_default_is_twelve_reduced(model):
     m = model.modal()
     assert len(m.frequencies) == 12 and m.model == "reduced"
+
+
+def test_repr_lists_the_frequencies(model):
+    m = model.modal(3)
+    text = repr(m)
+    assert text.startswith("Modal(reduced model, 216 coordinates, 3 modes: [")
+    assert f"{m.frequencies[0]:.3f}" in text and text.endswith("] Hz)")
+    assert "shapes" not in text  # the arrays are attributes, not the repr

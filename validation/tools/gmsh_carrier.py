@@ -22,9 +22,10 @@ Run: pip install gmsh && python3 validation/tools/gmsh_carrier.py
 """
 import math
 import os
-import re
 
 import gmsh
+
+from gmsh_reference import abaqus_as_s8, mesh_options
 
 OUT = os.path.join(os.path.dirname(__file__), "..", "..", "crates", "drivetrain", "tests", "data",
                    "gmsh_carrier")
@@ -93,16 +94,7 @@ def main():
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add("carrier")
     curve_groups = build()
-    for k, v in {
-        "Mesh.RecombineAll": 1,
-        "Mesh.Algorithm": 8,
-        "Mesh.ElementOrder": 2,
-        "Mesh.SecondOrderIncomplete": 1,
-        "Mesh.MeshSizeMax": 0.09,
-        "Mesh.MshFileVersion": 4.1,
-        "Mesh.Binary": 0,
-        "Mesh.SaveGroupsOfNodes": 1,
-    }.items():
+    for k, v in mesh_options(0.09).items():
         gmsh.option.setNumber(k, v)
     gmsh.model.mesh.generate(2)
     os.makedirs(OUT, exist_ok=True)
@@ -115,10 +107,7 @@ def main():
     with open(raw_inp) as f:
         text = f.read()
     os.remove(raw_inp)
-    text = re.sub(r"\*ELEMENT, type=T3D3[^\n]*\n(?:[^*][^\n]*\n)*", "", text)
-    text = text.replace("type=CPS8", "type=S8")
-    for name in curve_groups:
-        text = re.sub(r"\*ELSET,ELSET=" + name + r"\n(?:[^*][^\n]*\n)*", "", text)
+    text = abaqus_as_s8(text, curve_groups)
     with open("carrier.inp", "w") as f:
         f.write(f"** written by Gmsh {version} (validation/tools/gmsh_carrier.py); CPS8 renamed S8, "
                 "T3D3 blocks and their ELSETs dropped\n")

@@ -25,6 +25,31 @@ import gmsh
 OUT = os.path.join(os.path.dirname(__file__), "..", "..", "crates", "fe-io", "tests", "data", "gmsh")
 
 
+def mesh_options(size_max):
+    """Gmsh options for 8-node quadrangles (MSH 4.1 ASCII, node sets saved)."""
+    return {
+        "Mesh.RecombineAll": 1,
+        "Mesh.Algorithm": 8,
+        "Mesh.ElementOrder": 2,
+        "Mesh.SecondOrderIncomplete": 1,
+        "Mesh.MeshSizeMax": size_max,
+        "Mesh.MshFileVersion": 4.1,
+        "Mesh.Binary": 0,
+        "Mesh.SaveGroupsOfNodes": 1,
+    }
+
+
+def abaqus_as_s8(text, curve_groups):
+    """Gmsh's Abaqus export read as shells: the T3D3 blocks (keyword line and data lines)
+    dropped, CPS8 renamed S8, and the element sets of the physical curves, which listed
+    only those lines, dropped (their node sets stay)."""
+    text = re.sub(r"\*ELEMENT, type=T3D3[^\n]*\n(?:[^*][^\n]*\n)*", "", text)
+    text = text.replace("type=CPS8", "type=S8")
+    for name in curve_groups:
+        text = re.sub(r"\*ELSET,ELSET=" + name + r"\n(?:[^*][^\n]*\n)*", "", text)
+    return text
+
+
 def build():
     occ = gmsh.model.occ
     plate = occ.addDisk(0, 0, 0, 0.6, 0.6)
@@ -51,16 +76,7 @@ def main():
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add("carrier_plate")
     build()
-    for k, v in {
-        "Mesh.RecombineAll": 1,
-        "Mesh.Algorithm": 8,
-        "Mesh.ElementOrder": 2,
-        "Mesh.SecondOrderIncomplete": 1,
-        "Mesh.MeshSizeMax": 0.06,
-        "Mesh.MshFileVersion": 4.1,
-        "Mesh.Binary": 0,
-        "Mesh.SaveGroupsOfNodes": 1,
-    }.items():
+    for k, v in mesh_options(0.06).items():
         gmsh.option.setNumber(k, v)
     gmsh.model.mesh.generate(2)
     os.makedirs(OUT, exist_ok=True)
@@ -74,12 +90,7 @@ def main():
     with open(raw_inp) as f:
         text = f.read()
     os.remove(raw_inp)
-    # drop the T3D3 blocks (keyword line and its data lines), CPS8 -> S8
-    text = re.sub(r"\*ELEMENT, type=T3D3[^\n]*\n(?:[^*][^\n]*\n)*", "", text)
-    text = text.replace("type=CPS8", "type=S8")
-    # and the element sets of the physical curves, which listed only those lines
-    for name in ("BORE_A", "PIN1", "PIN2", "PIN3"):
-        text = re.sub(r"\*ELSET,ELSET=" + name + r"\n(?:[^*][^\n]*\n)*", "", text)
+    text = abaqus_as_s8(text, ("BORE_A", "PIN1", "PIN2", "PIN3"))
     with open("carrier_plate.inp", "w") as f:
         f.write(f"** written by Gmsh {version} (validation/tools/gmsh_reference.py); CPS8 renamed S8, T3D3 blocks and their ELSETs dropped\n")
         f.write(text)

@@ -202,15 +202,27 @@ class Model:
         self._native = native
 
     @classmethod
-    def load(cls, source: PathLike = "li2019-1p5mw") -> "Model":
+    def load(
+        cls,
+        source: PathLike = "li2019-1p5mw",
+        cache: bool = True,
+        cache_dir: Optional[PathLike] = None,
+    ) -> "Model":
         """Load and validate a description: a built-in name
         (:func:`builtin_models`) or the path of a TOML description.
+
+        With ``cache`` (the default) the Craig–Bampton reductions of the
+        reduced model are kept in ``cache_dir`` (default: the command
+        line's folder, ``$FLEXDRIVE_CACHE_DIR`` or
+        ``~/.cache/flexdrive/reductions``) and read back by later loads of
+        the same model; ``cache=False`` neither reads nor writes it.
 
         Raises:
             FlexdriveError: unknown name, unreadable file or invalid
                 description (the message gives ``file:line:col``).
         """
-        return cls(_native.Model.load(os.fspath(source)))
+        folder = None if cache_dir is None else os.fspath(cache_dir)
+        return cls(_native.Model.load(os.fspath(source), cache, folder))
 
     @property
     def source(self) -> str:

@@ -34,8 +34,9 @@ class Model:
     """A loaded description; drive train and linear models built on first use."""
 
     @staticmethod
-    def load(source: str) -> "Model":
-        """A built-in name or a TOML description path."""
+    def load(source: str, cache: bool = True, cache_dir: Optional[str] = None) -> "Model":
+        """A built-in name or a TOML description path; reductions cached in
+        ``cache_dir`` (default the command line's folder) unless ``cache`` is false."""
     @property
     def source(self) -> str:
         """``<built-in NAME>`` or the path."""

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use drivetrain::config::LoadedConfig;
+use drivetrain::model::cache::ReductionCache;
 use drivetrain::model::{Drivetrain, LinearModel, ModelKind};
 use drivetrain::simulate::{ExcitationSet, SimOptions};
 use drivetrain::summary::SimOverrides;
@@ -18,6 +19,8 @@ use crate::{json_text, progress_bar, py_err, to_py};
 #[pyclass(frozen, module = "flexdrive._native")]
 pub struct Model {
     cfg: LoadedConfig,
+    /// Where the reduced model's reductions are cached.
+    cache: ReductionCache,
     drivetrain: OnceLock<Drivetrain>,
     /// The reduced and the full linear model.
     linear: [OnceLock<LinearModel>; 2],
@@ -46,7 +49,7 @@ impl Model {
         if let Some(dt) = self.drivetrain.get() {
             return Ok(dt);
         }
-        let dt = Drivetrain::build(&self.cfg)?;
+        let dt = Drivetrain::build(&self.cfg)?.with_cache(self.cache.clone());
         Ok(self.drivetrain.get_or_init(|| dt))
     }
 
@@ -58,6 +61,10 @@ impl Model {
             return Ok(m);
         }
         let m = self.drivetrain()?.model(kind)?;
+        // as the command line: unusable cache entries (rebuilt) on stderr
+        for p in &m.cache.problems {
+            eprintln!("warning: {p}");
+        }
         Ok(slot.get_or_init(|| m))
     }
 }
@@ -65,14 +72,27 @@ impl Model {
 #[pymethods]
 impl Model {
     /// Load a built-in description by name (`builtin_models()`) or a TOML
-    /// description file, validated as by the command line.
+    /// description file, validated as by the command line. `cache`: keep
+    /// the Craig–Bampton reductions in `cache_dir` (default: the command
+    /// line's folder, `~/.cache/flexdrive/reductions`).
     #[staticmethod]
-    fn load(py: Python<'_>, source: PathBuf) -> PyResult<Self> {
+    #[pyo3(signature = (source, cache = true, cache_dir = None))]
+    fn load(
+        py: Python<'_>,
+        source: PathBuf,
+        cache: bool,
+        cache_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
         let cfg = py
             .detach(|| LoadedConfig::load(Some(&source)))
             .map_err(to_py)?;
+        let cache = match cache_dir.or_else(ReductionCache::default_dir) {
+            Some(d) if cache => ReductionCache::Dir(d),
+            _ => ReductionCache::Off,
+        };
         Ok(Model {
             cfg,
+            cache,
             drivetrain: OnceLock::new(),
             linear: [OnceLock::new(), OnceLock::new()],
         })

@@ -36,3 +36,18 @@ def test_repr_lists_the_frequencies(model):
     assert text.startswith("Modal(reduced model, 216 coordinates, 3 modes: [")
     assert f"{m.frequencies[0]:.3f}" in text and text.endswith("] Hz)")
     assert "shapes" not in text  # the arrays are attributes, not the repr
+
+
+def test_reduction_cache(tmp_path):
+    import flexdrive
+
+    folder = tmp_path / "cache"
+    off = flexdrive.Model.load("li2019-1p5mw", cache=False, cache_dir=folder).modal(12)
+    assert not folder.exists()
+    first = flexdrive.Model.load("li2019-1p5mw", cache_dir=folder).modal(12)
+    entries = sorted(folder.iterdir())
+    assert len(entries) == 3  # carrier, ring and system reductions
+    again = flexdrive.Model.load("li2019-1p5mw", cache_dir=folder).modal(12)
+    np.testing.assert_array_equal(first.frequencies, off.frequencies)
+    np.testing.assert_array_equal(again.frequencies, first.frequencies)
+    assert sorted(folder.iterdir()) == entries

@@ -25,7 +25,7 @@ import os
 
 import gmsh
 
-from gmsh_reference import abaqus_as_s8, mesh_options
+from gmsh_reference import abaqus_as_s8, mesh_and_write
 
 OUT = os.path.join(os.path.dirname(__file__), "..", "..", "crates", "drivetrain", "tests", "data",
                    "gmsh_carrier")
@@ -94,16 +94,8 @@ def main():
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add("carrier")
     curve_groups = build()
-    for k, v in mesh_options(0.09).items():
-        gmsh.option.setNumber(k, v)
-    gmsh.model.mesh.generate(2)
-    os.makedirs(OUT, exist_ok=True)
-    os.chdir(OUT)  # Gmsh writes the file name into the .inp heading: keep it relative
     raw_inp = "carrier_gmsh.inp"
-    gmsh.write("carrier.msh")
-    gmsh.write(raw_inp)
-    version = gmsh.__version__
-    gmsh.finalize()
+    version = mesh_and_write(0.09, OUT, "carrier.msh", raw_inp)
     with open(raw_inp) as f:
         text = f.read()
     os.remove(raw_inp)

@@ -39,6 +39,22 @@ def mesh_options(size_max):
     }
 
 
+def mesh_and_write(size_max, out, msh, raw_inp):
+    """Mesh the current model with :func:`mesh_options`, write it as MSH 4.1 (`msh`) and as
+    Gmsh's Abaqus export (`raw_inp`) into `out` (made the working folder, so that the .inp
+    heading names the file relatively), finalize Gmsh and return its version."""
+    for k, v in mesh_options(size_max).items():
+        gmsh.option.setNumber(k, v)
+    gmsh.model.mesh.generate(2)
+    os.makedirs(out, exist_ok=True)
+    os.chdir(out)
+    gmsh.write(msh)
+    gmsh.write(raw_inp)
+    version = gmsh.__version__
+    gmsh.finalize()
+    return version
+
+
 def abaqus_as_s8(text, curve_groups):
     """Gmsh's Abaqus export read as shells: the T3D3 blocks (keyword line and data lines)
     dropped, CPS8 renamed S8, and the element sets of the physical curves, which listed
@@ -76,17 +92,9 @@ def main():
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add("carrier_plate")
     build()
-    for k, v in mesh_options(0.06).items():
-        gmsh.option.setNumber(k, v)
-    gmsh.model.mesh.generate(2)
-    os.makedirs(OUT, exist_ok=True)
-    os.chdir(OUT)  # Gmsh writes the file name into the .inp heading: keep it relative
     msh = "carrier_plate.msh"
     raw_inp = "carrier_plate_gmsh.inp"
-    gmsh.write(msh)
-    gmsh.write(raw_inp)
-    version = gmsh.__version__
-    gmsh.finalize()
+    version = mesh_and_write(0.06, OUT, msh, raw_inp)
     with open(raw_inp) as f:
         text = f.read()
     os.remove(raw_inp)

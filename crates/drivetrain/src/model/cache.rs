@@ -111,7 +111,7 @@ pub fn reduce_all_cached(
         .map(|(j, k)| load(dir, k, j, report).map(Ok))
         .collect();
     let misses: Vec<usize> = (0..jobs.len()).filter(|&i| out[i].is_none()).collect();
-    let todo: Vec<ReductionJob<'_>> = misses.iter().map(|&i| clone_job(&jobs[i])).collect();
+    let todo: Vec<ReductionJob<'_>> = misses.iter().map(|&i| jobs[i].clone()).collect();
     for (i, r) in misses.into_iter().zip(reduce_all(&todo)) {
         if let Ok(cb) = &r {
             store(dir, &keys[i], cb, report);
@@ -141,15 +141,6 @@ pub fn reduce_cached(
     let mut r = reduce_all_cached(cache, std::slice::from_ref(&job), report);
     r.pop()
         .unwrap_or_else(|| Err(cms::CmsError::Invalid("reduction missing".into())))
-}
-
-fn clone_job<'a>(j: &ReductionJob<'a>) -> ReductionJob<'a> {
-    ReductionJob {
-        k: j.k,
-        m: j.m,
-        boundary: j.boundary.clone(),
-        options: j.options.clone(),
-    }
 }
 
 fn entry(dir: &Path, key: &str) -> PathBuf {

@@ -119,27 +119,34 @@ pub struct ChannelSummary {
     pub lines: Vec<SpectralLine>,
 }
 
+/// How many forward plans each thread keeps: a run's summaries alternate
+/// between a few lengths (the channel length, the order spectra's
+/// power-of-two length), so one slot would re-plan on every call.
+const PLANS_KEPT: usize = 4;
+
 thread_local! {
-    /// The forward plan of the last length transformed on this thread.
-    static LAST_PLAN: RefCell<Option<Arc<dyn RealToComplex<f64>>>> = const { RefCell::new(None) };
+    /// The forward plans of the most recently transformed lengths on this
+    /// thread, most recent first.
+    static RECENT_PLANS: RefCell<Vec<Arc<dyn RealToComplex<f64>>>> = const { RefCell::new(Vec::new()) };
 }
 
-/// Forward real FFT plan of length `n`, reusing this thread's last plan when
-/// the length matches (the channels of one run share their length, and
-/// planning costs about as much as the transform). Only one plan is kept per
-/// thread, so the memory held is bounded by the largest recent length.
+/// Forward real FFT plan of length `n`, reusing one of this thread's
+/// [`PLANS_KEPT`] most recent plans when the length matches (the channels of
+/// one run share their lengths, and planning costs about as much as the
+/// transform). The memory held is bounded by the few largest recent lengths.
 fn forward_plan(n: usize) -> Arc<dyn RealToComplex<f64>> {
     let fresh = || RealFftPlanner::<f64>::new().plan_fft_forward(n);
-    LAST_PLAN
+    RECENT_PLANS
         .try_with(|cell| match cell.try_borrow_mut() {
-            Ok(mut slot) => match slot.as_ref() {
-                Some(plan) if plan.len() == n => Arc::clone(plan),
-                _ => {
-                    let plan = fresh();
-                    *slot = Some(Arc::clone(&plan));
-                    plan
-                }
-            },
+            Ok(mut plans) => {
+                let plan = match plans.iter().position(|p| p.len() == n) {
+                    Some(i) => plans.remove(i),
+                    None => fresh(),
+                };
+                plans.insert(0, Arc::clone(&plan));
+                plans.truncate(PLANS_KEPT);
+                plan
+            }
             Err(_) => fresh(),
         })
         .unwrap_or_else(|_| fresh())
@@ -658,6 +665,18 @@ mod tests {
         assert_eq!(forward_plan(12).len(), 12);
         assert_eq!(forward_plan(12).len(), 12);
         assert_eq!(forward_plan(7).len(), 7);
+        // alternating lengths reuse their plans instead of re-planning
+        let a = forward_plan(12);
+        let b = forward_plan(7);
+        assert!(Arc::ptr_eq(&a, &forward_plan(12)));
+        assert!(Arc::ptr_eq(&b, &forward_plan(7)));
+        for n in 20..20 + PLANS_KEPT {
+            assert_eq!(forward_plan(n).len(), n);
+        }
+        assert!(
+            !Arc::ptr_eq(&a, &forward_plan(12)),
+            "only the most recent lengths are kept"
+        );
     }
 
     #[test]

@@ -275,6 +275,7 @@ class Model:
         openfast: Optional[Union[str, "os.PathLike[str]"]] = None,
         start: float = 0.0,
         tooth_contact: str = "linear",
+        modal_cutoff: Union[float, str, None] = None,
     ) -> Simulation:
         """Simulate the drive train, as ``drivetrain simulate``.
 
@@ -300,6 +301,12 @@ class Model:
             start: file time (s) at which an ``openfast`` run starts.
             tooth_contact: ``"linear"`` (default), ``"separation"`` (one-sided
                 meshes) or ``"backlash:<m>"``.
+            modal_cutoff: modal truncation of the reduced model: keep the
+                system modes below this multiple of the highest mesh
+                frequency, with static-correction modes for the dropped ones
+                (``drivetrain simulate --modal-cutoff``); ``"none"`` keeps
+                every mode; default: the description's
+                ``simulation.modal_cutoff`` (none in the built-ins).
 
         Default ``excitation``: ``"all"`` (``"tvms"`` with ``openfast``).
 
@@ -317,6 +324,7 @@ class Model:
             None if openfast is None else os.fspath(openfast),
             start,
             tooth_contact,
+            modal_cutoff,
         )
         return Simulation(
             time=d["time"],

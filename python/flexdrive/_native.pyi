@@ -4,7 +4,7 @@ The public API is the package ``flexdrive``; these low-level functions
 return raw parts (numpy arrays, JSON text) that it wraps.
 """
 
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -63,6 +63,7 @@ class Model:
         openfast: Optional[str] = None,
         start: float = 0.0,
         tooth_contact: str = "linear",
+        modal_cutoff: Union[float, str, None] = None,
     ) -> Dict[str, Any]:
         """``time`` (s), ``names``, ``channels`` (arrays), ``summary`` (JSON text)."""
     def sweep(

@@ -164,9 +164,13 @@ impl Model {
     /// output from file time `start` (s) to its end or for `duration`;
     /// `excitation` then defaults to `tvms` (the only one allowed).
     /// `tooth_contact`: `linear`, `separation` or `backlash:<m>`.
+    /// `modal_cutoff`: keep the reduced model's system modes below this
+    /// multiple of the highest mesh frequency (with static-correction modes
+    /// for the dropped ones), `"none"` for every mode; `None` keeps the
+    /// description's `simulation.modal_cutoff`.
     #[pyo3(signature = (excitation = None, duration = None, dt = None, rpm = None,
         seed = None, wind = None, model = "reduced", progress = false, openfast = None,
-        start = 0.0, tooth_contact = "linear"))]
+        start = 0.0, tooth_contact = "linear", modal_cutoff = None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -182,6 +186,7 @@ impl Model {
         openfast: Option<PathBuf>,
         start: f64,
         tooth_contact: &str,
+        modal_cutoff: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let kind = model_kind(model)?;
         let default = if openfast.is_some() { "tvms" } else { "all" };
@@ -219,6 +224,17 @@ impl Model {
         };
         o.tooth_contact =
             drivetrain::simulate::ToothContact::parse(tooth_contact).map_err(to_py)?;
+        if let Some(c) = modal_cutoff {
+            o.modal_cutoff = match c.extract::<f64>() {
+                Ok(v) => Some(v),
+                Err(_) => {
+                    let text: String = c.extract().map_err(|_| {
+                        py_err("modal_cutoff: give a number or \"none\"".to_string())
+                    })?;
+                    drivetrain::simulate::parse_modal_cutoff(&text).map_err(to_py)?
+                }
+            };
+        }
         let run = py
             .detach(|| {
                 drivetrain::api::check_simulation(&self.cfg, kind, &o)?;

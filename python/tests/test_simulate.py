@@ -178,3 +178,22 @@ def test_tooth_contact_agrees_with_the_cli(model):
             d.pop(k)
     assert_close(s.summary, cli)
     assert s.summary["tooth_contact"] == {"law": "separation"}
+
+
+def test_modal_cutoff_agrees_with_the_cli(model):
+    s = model.simulate(excitation="tvms,ts", duration=0.5, modal_cutoff=6)
+    cli = cli_json(
+        "simulate", "--excitation", "tvms,ts", "--duration", "0.5",
+        "--modal-cutoff", "6", "--quiet",
+    )
+    for d in (s.summary, cli):
+        for k in ("wall_seconds", "model_build_seconds"):
+            d.pop(k)
+    assert_close(s.summary, cli)
+    t = s.summary["modal_truncation"]
+    assert t["kept_modes"] + t["residual_modes"] == s.summary["dofs"]
+    assert "modal_truncation" not in model.simulate(duration=0.2, modal_cutoff="none").summary
+    with pytest.raises(flexdrive.FlexdriveError, match="modal cut-off"):
+        model.simulate(duration=0.2, modal_cutoff="half")
+    with pytest.raises(flexdrive.FlexdriveError, match="modal-cutoff"):
+        model.simulate(duration=0.2, modal_cutoff=-1.0)

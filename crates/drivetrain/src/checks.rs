@@ -795,6 +795,13 @@ impl SimulationConfig {
                 short(self.duration_s)
             ));
         }
+        if let Some(c) = self.modal_cutoff {
+            positive(
+                "simulation.modal_cutoff",
+                c,
+                crate::simulate::MAX_MODAL_CUTOFF,
+            )?;
+        }
         count(
             "simulation.output_every",
             self.output_every as u64,

@@ -700,6 +700,12 @@ pub struct SimulationConfig {
     pub skip_s: f64,
     /// Output every n-th step.
     pub output_every: usize,
+    /// Modal truncation of reduced-model runs: the system modes below this
+    /// multiple of the run's highest mesh frequency are kept, with
+    /// static-correction modes for the dropped ones (dimensionless; absent:
+    /// every mode is kept).
+    #[serde(default)]
+    pub modal_cutoff: Option<f64>,
 }
 
 /// Calibration factors (1 = as written).

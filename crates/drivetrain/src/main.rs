@@ -106,6 +106,16 @@ fn parse_tooth_contact(s: &str) -> Result<ToothContact, String> {
     ToothContact::parse(s).map_err(|e| e.to_string())
 }
 
+/// `--modal-cutoff`: a multiple of the highest mesh frequency, or `none`.
+#[derive(Clone, Copy)]
+struct Cutoff(Option<f64>);
+
+fn parse_cutoff(s: &str) -> Result<Cutoff, String> {
+    drivetrain::simulate::parse_modal_cutoff(s)
+        .map(Cutoff)
+        .map_err(|e| e.to_string())
+}
+
 mod cmd_batch;
 mod cmd_lifetime;
 mod cmd_rainflow;
@@ -424,6 +434,12 @@ struct SimulateCmd {
     /// beyond the backlash along the line of action, metres).
     #[arg(long, default_value = "linear", value_parser = parse_tooth_contact)]
     tooth_contact: ToothContact,
+    /// Modal truncation of the reduced model: keep the system modes below
+    /// this multiple of the run's highest mesh frequency, with
+    /// static-correction modes for the dropped ones; `none` keeps every
+    /// mode; default: the description's `simulation.modal_cutoff`.
+    #[arg(long, value_name = "FACTOR|none", value_parser = parse_cutoff)]
+    modal_cutoff: Option<Cutoff>,
     /// File time at which an --openfast run starts (s).
     #[arg(long, default_value_t = 0.0, requires = "openfast")]
     start: f64,
@@ -679,6 +695,7 @@ impl SimulateCmd {
             excitation,
             openfast,
             tooth_contact,
+            modal_cutoff,
             start,
             duration,
             dt,
@@ -727,7 +744,11 @@ impl SimulateCmd {
                 openfast_options(&cfg, e, &file, start, duration, dt)?
             }
         };
-        let o = SimOptions { tooth_contact, ..o };
+        let o = SimOptions {
+            tooth_contact,
+            modal_cutoff: modal_cutoff.map_or(o.modal_cutoff, |c| c.0),
+            ..o
+        };
         let dir = check_simulation(&cfg, kind, &o, out, force)?;
         let dt = build_drivetrain(&cfg)?;
         let dir = dir.map(|d| (d, format.as_slice()));

@@ -157,6 +157,12 @@ pub struct SimOptions {
     pub openfast: Option<std::sync::Arc<OpenFastDrive>>,
     /// Tooth-contact law of the meshes (default linear, the paper's).
     pub tooth_contact: ToothContact,
+    /// Modal truncation of reduced-model runs: keep the system modes below
+    /// this multiple of the run's highest mesh frequency (at its fastest
+    /// speed), plus static-correction modes of the loads and mesh directions
+    /// for the dropped ones (docs/theory/time-integration.md §12); `None`
+    /// keeps every mode. Dimensionless.
+    pub modal_cutoff: Option<f64>,
 }
 
 impl SimOptions {
@@ -173,7 +179,27 @@ impl SimOptions {
             skip_s: c.simulation.skip_s,
             openfast: None,
             tooth_contact: ToothContact::Linear,
+            modal_cutoff: c.simulation.modal_cutoff,
         }
+    }
+
+    /// The fastest rotor speed of the run (rpm): the OpenFAST window's
+    /// largest, else the run's speed.
+    pub fn fastest_rpm(&self) -> f64 {
+        match &self.openfast {
+            Some(d) => d.speed_range_rpm().1.max(self.rpm),
+            None => self.rpm,
+        }
+    }
+
+    /// The modal truncation's cut-off (Hz): [`SimOptions::modal_cutoff`]
+    /// times the highest mesh frequency at [`SimOptions::fastest_rpm`].
+    pub fn cutoff_hz(&self, gb: &crate::topology::Gearbox) -> Option<f64> {
+        let fmax = gb
+            .mesh_frequencies_hz(self.fastest_rpm())
+            .into_iter()
+            .fold(0.0, f64::max);
+        self.modal_cutoff.map(|c| c * fmax)
     }
 
     /// Drive the run by the OpenFAST window `d`: its duration and mean
@@ -234,10 +260,15 @@ impl SimOptions {
             ));
         }
         self.validate_openfast()?;
-        let fastest = match &self.openfast {
-            Some(d) => d.speed_range_rpm().1.max(self.rpm),
-            None => self.rpm,
-        };
+        if let Some(c) = self.modal_cutoff {
+            if !(c > 0.0 && c <= MAX_MODAL_CUTOFF) {
+                return bad(format!(
+                    "--modal-cutoff {c}: must be above 0 and at most {MAX_MODAL_CUTOFF} (a multiple \
+                     of the highest mesh frequency), or none"
+                ));
+            }
+        }
+        let fastest = self.fastest_rpm();
         let f = gb.mesh_frequencies_hz(fastest);
         let fmax = f.iter().copied().fold(0.0, f64::max);
         let spp = 1.0 / (fmax * self.dt_s);
@@ -282,6 +313,23 @@ impl SimOptions {
         Ok(())
     }
 }
+
+/// A modal cut-off as written on a command line or in Python: a number (a
+/// multiple of the highest mesh frequency) or `none` (every mode).
+pub fn parse_modal_cutoff(s: &str) -> Res<Option<f64>> {
+    match s.trim() {
+        "none" => Ok(None),
+        v => v.parse::<f64>().map(Some).map_err(|_| {
+            DrivetrainError::Config(format!(
+                "modal cut-off `{v}`: give a number (a multiple of the highest mesh frequency) or none"
+            ))
+        }),
+    }
+}
+
+/// Largest [`SimOptions::modal_cutoff`] accepted (a cut-off a thousand
+/// times the mesh frequency keeps every mode of any model).
+pub const MAX_MODAL_CUTOFF: f64 = 1000.0;
 
 /// The mean wind `v` (m/s) within the turbine's operating range
 /// (cut-in to cut-out); outside it the turbine idles and no run is made.
@@ -345,6 +393,21 @@ pub struct SimResult {
     /// With a one-sided tooth contact: per mesh force channel, the steps
     /// at which its teeth separated (empty with linear contact).
     pub separation_events: Vec<(String, usize)>,
+    /// The modal truncation of the run (reduced runs with a cut-off).
+    pub truncation: Option<TruncationReport>,
+}
+
+/// What a run's modal truncation kept.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TruncationReport {
+    /// Cut-off frequency (Hz).
+    pub cutoff_hz: f64,
+    /// System modes kept (below the cut-off).
+    pub kept_modes: usize,
+    /// Static-correction modes added for the dropped ones.
+    pub residual_modes: usize,
+    /// Coordinates of the untruncated modal form.
+    pub model_coordinates: usize,
 }
 
 /// The OpenFAST part of a run's summary.
@@ -489,9 +552,9 @@ fn simulate_in(
     let mut setup = Setup::new(dt, model, o)?;
     let (names, outs) = output_channels(dt, model, setup.drive.as_ref());
     let t_start = std::time::Instant::now();
-    let (mut system, u0, rows) = match modal {
+    let ((mut system, u0, rows), truncation) = match modal {
         true => modal_system(&mut setup, model, &outs)?,
-        false => sparse_system(&mut setup, model, &outs)?,
+        false => (sparse_system(&mut setup, model, &outs)?, None),
     };
     let steps = (o.duration_s / o.dt_s).round() as usize;
     let mut rec = Recorder::new(&setup, outs, rows, system.n(), steps / o.output_every + 1);
@@ -536,6 +599,7 @@ fn simulate_in(
             .collect(),
         openfast,
         separation_events,
+        truncation,
     })
 }
 
@@ -718,6 +782,26 @@ impl<'a> Setup<'a> {
                 f
             }
         }
+    }
+
+    /// Every fixed spatial direction of the run's load in model coordinates
+    /// (length `n`): the rotor torque's (or an OpenFAST run's load
+    /// directions and turning-frame inertia), and the platform motions' mass
+    /// influence when the platform moves.
+    fn load_vectors(&self, n: usize) -> Vec<Vec<f64>> {
+        let dense = |w: &[(usize, f64)]| dense_vector(w, n);
+        let mut out = match &self.drive {
+            Some(l) => {
+                let mut v: Vec<Vec<f64>> = l.loads.iter().map(|(d, _)| dense(d)).collect();
+                v.push(dense(&l.frame));
+                v
+            }
+            None => vec![dense(&[(self.rotor, 1.0)])],
+        };
+        if !(self.motion.harmonics.is_empty() && self.motion.series.is_none()) {
+            out.extend(self.mr.iter().cloned());
+        }
+        out
     }
 
     /// The load in integrator coordinates; `project` maps a direction in
@@ -949,10 +1033,15 @@ fn with_contact<S: RunSystem + 'static>(
 /// `ΦᵀC_eΦ + diag(2ζω)` (docs/theory/time-integration.md §7). Cost: one dense
 /// symmetric eigen-solve (O(n³), n ≈ 200); per step O(n·m) diagonal, O(n²)
 /// dense.
-fn modal_system(s: &mut Setup<'_>, model: &LinearModel, outs: &[Output]) -> Res<Built> {
+fn modal_system(
+    s: &mut Setup<'_>,
+    model: &LinearModel,
+    outs: &[Output],
+) -> Res<(Built, Option<TruncationReport>)> {
     let md = dense(&model.m);
     let modes =
         newmark::dense_modes(&md, &dense(&model.k), None).map_err(DrivetrainError::Simulation)?;
+    let (modes, truncation) = truncate(s, model, modes)?;
     let damping = match (&s.dt.config.damping, s.rayleigh) {
         (_, Some(ray)) => ModalDamping::Rayleigh(ray),
         (DampingConfig::Modal { ratio }, None) => ModalDamping::Uniform(*ratio),
@@ -993,7 +1082,37 @@ fn modal_system(s: &mut Setup<'_>, model: &LinearModel, outs: &[Output]) -> Res<
             &q0,
         )?,
     };
-    Ok((sys, q0, rows))
+    Ok(((sys, q0, rows), truncation))
+}
+
+/// The modes a run integrates: all, or with [`SimOptions::modal_cutoff`]
+/// those below the cut-off plus static-correction modes for every load
+/// direction of the run and every mesh direction (newmark's
+/// `Modes::truncated`, docs/theory/time-integration.md §12).
+fn truncate(
+    s: &Setup<'_>,
+    model: &LinearModel,
+    modes: newmark::Modes,
+) -> Res<(newmark::Modes, Option<TruncationReport>)> {
+    let Some(cutoff_hz) = s.o.cutoff_hz(&s.dt.gearbox) else {
+        return Ok((modes, None));
+    };
+    let n = modes.lambda.len();
+    let keep = modes
+        .count_below((std::f64::consts::TAU * cutoff_hz).powi(2))
+        .max(1);
+    let mut directions = s.load_vectors(model.n());
+    directions.extend(model.mesh_alpha.iter().map(|a| dense_vector(a, model.n())));
+    let t = modes
+        .truncated(keep, &directions)
+        .map_err(DrivetrainError::Simulation)?;
+    let report = TruncationReport {
+        cutoff_hz,
+        kept_modes: keep,
+        residual_modes: t.lambda.len() - keep,
+        model_coordinates: n,
+    };
+    Ok((t, Some(report)))
 }
 
 /// The modal form with non-proportional damping: `M = I`, `K₀ = Λ`,
@@ -1048,6 +1167,16 @@ fn mesh_terms(model: &LinearModel) -> Res<Vec<RankOneTerm>> {
         .map_err(DrivetrainError::Simulation)
 }
 
+/// The sparse vector `w` (index, value; repeated indices add) as a dense
+/// vector of length `n`.
+fn dense_vector(w: &[(usize, f64)], n: usize) -> Vec<f64> {
+    let mut v = vec![0.0; n];
+    for &(i, x) in w {
+        v[i] += x;
+    }
+    v
+}
+
 /// The non-zero entries of `v` as (index, value) pairs.
 pub(crate) fn nonzero_entries(v: &[f64]) -> Vec<(usize, f64)> {
     v.iter()
@@ -1080,13 +1209,7 @@ fn sparse_system(s: &mut Setup<'_>, model: &LinearModel, outs: &[Output]) -> Res
         .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
     let terms = mesh_terms(model)?;
     let n = model.n();
-    let project = |w: &[(usize, f64)]| {
-        let mut v = vec![0.0; n];
-        for &(i, x) in w {
-            v[i] += x;
-        }
-        v
-    };
+    let project = |w: &[(usize, f64)]| dense_vector(w, n);
     let load = s.load(&project)?;
     let sys = LowRankSystem::with_load(base, terms, s.stiffness_fn(), load)
         .map_err(|e| DrivetrainError::Model(format!("system: {e}")))?;
@@ -1402,6 +1525,80 @@ mod tests {
                 "{}: {err} of {scale} (tol {tol})",
                 a.names[k]
             );
+        }
+    }
+
+    /// Modal truncation with static correction (li2019, diagonal modal
+    /// path): the run starts from exactly the untruncated static deflection
+    /// (the rotor torque is a correction direction), a cut-off above every
+    /// mode changes nothing, and a cut-off of 6 × the highest mesh
+    /// frequency keeps the gear DOFs' amplitudes close.
+    #[test]
+    fn truncated_runs_start_from_the_full_static_deflection() {
+        let c = crate::config::LoadedConfig::builtin().unwrap();
+        let dt = Drivetrain::build(&c).unwrap();
+        let model = dt.reduced_model().unwrap();
+        let mut o =
+            SimOptions::from_config(&c.model, ExcitationSet::parse("tvms,ts,pitch").unwrap());
+        o.duration_s = 0.3;
+        o.skip_s = 0.1;
+        let full = simulate(&dt, &model, &o, &mut |_| {}).unwrap();
+        assert!(full.truncation.is_none());
+        let all = simulate(
+            &dt,
+            &model,
+            &SimOptions {
+                modal_cutoff: Some(MAX_MODAL_CUTOFF),
+                ..o.clone()
+            },
+            &mut |_| {},
+        )
+        .unwrap();
+        assert_eq!(all.channels, full.channels);
+        let t = all.truncation.unwrap();
+        assert_eq!((t.kept_modes, t.residual_modes), (model.n(), 0));
+
+        let cut = simulate(
+            &dt,
+            &model,
+            &SimOptions {
+                modal_cutoff: Some(6.0),
+                ..o.clone()
+            },
+            &mut |_| {},
+        )
+        .unwrap();
+        let t = cut.truncation.unwrap();
+        assert!(t.kept_modes < model.n() && t.residual_modes > 0, "{t:?}");
+        assert_eq!(cut.dofs, t.kept_modes + t.residual_modes);
+        let k0 = full.first_after(o.skip_s);
+        for (k, (x, y)) in cut.channels.iter().zip(&full.channels).enumerate() {
+            let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-30);
+            // t = 0: the static deflection, exact up to the eigen-solve's
+            // rounding (ε·κ ≈ 1e-9 of the scale here)
+            assert!(
+                (x[0] - y[0]).abs() <= 1e-8 * scale,
+                "{}: {} vs {}",
+                full.names[k],
+                x[0],
+                y[0]
+            );
+            if !full.names[k].starts_with("gear") {
+                continue;
+            }
+            let amp = |v: &[f64]| {
+                let v = &v[k0..];
+                let (lo, hi) = v
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| {
+                        (a.min(u), b.max(u))
+                    });
+                0.5 * (hi - lo)
+            };
+            let (a, b) = (amp(x), amp(y));
+            // measured worst 0.77 % (gear4.theta_y) over 10 s with every
+            // excitation; the 2 % bound leaves room for this shorter window
+            assert!((a - b).abs() <= 0.02 * b, "{}: {a} vs {b}", full.names[k]);
         }
     }
 

@@ -171,5 +171,8 @@ pub fn simulation_json(
     if let Some(of) = &r.openfast {
         doc["openfast"] = to_value(of)?;
     }
+    if let Some(t) = &r.truncation {
+        doc["modal_truncation"] = to_value(t)?;
+    }
     Ok(doc)
 }

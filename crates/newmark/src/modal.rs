@@ -124,6 +124,149 @@ pub fn project(modes: &Modes, w: &[(usize, f64)]) -> Vec<f64> {
         .collect()
 }
 
+/// Relative singular-value threshold below which a static-correction
+/// direction adds nothing new (the directions are scaled to unit length
+/// first, so this is a relative linear dependence of about 1e-10).
+const RESIDUAL_RANK_TOLERANCE: f64 = 1e-10;
+
+impl Modes {
+    /// Number of modes with `λ_i < lambda_cut` (rad²/s²).
+    pub fn count_below(&self, lambda_cut: f64) -> usize {
+        self.lambda.iter().take_while(|&&l| l < lambda_cut).count()
+    }
+
+    /// Modal truncation with static correction: the lowest `keep` modes plus
+    /// residual ("static-correction") modes that carry the quasi-static
+    /// response of the dropped modes to every direction in `loads` (physical
+    /// load vectors and rank-one directions `α_m`, length n each).
+    ///
+    /// From the complete set (`self` must hold all n modes), the residual
+    /// flexibility of load `f` is `ψ = Σ_{i ≥ keep} φ_i φ_iᵀ f / λ_i`
+    /// (because `K⁻¹ = Φ Λ⁻¹ Φᵀ`). Their span, orthonormalised in the
+    /// dropped modes' coordinates (thin SVD of the unit-scaled columns
+    /// `Λ_d⁻¹ Φ_dᵀ F`, directions below a relative singular value of 1e-10
+    /// dropped), is re-diagonalised: `Qᵀ Λ_d Q = V Σ Vᵀ`, residual modes
+    /// `Φ_d Q V` with eigenvalues `Σ`. The result is again mass-normalised
+    /// and `K`-diagonal, so every modal form uses it unchanged; Rayleigh
+    /// damping stays exact in it (docs/theory/time-integration.md §12).
+    /// A static load in the span of `loads` gives exactly the full model's
+    /// deflection, `K⁻¹ f`; the dynamics above the cut-off are the residual
+    /// modes' (higher than every kept mode).
+    ///
+    /// Cost: O(n·d·p) for d dropped modes and p directions, plus an SVD of
+    /// d × p and an eigen-solve of p × p.
+    ///
+    /// # Errors
+    /// [`NewmarkError::InvalidParameter`] if the set is not complete, `keep`
+    /// is 0 or above n, a load has the wrong length or is not finite, or a
+    /// dropped mode has `λ ≤ 0` (rigid-body modes must be kept).
+    pub fn truncated(&self, keep: usize, loads: &[Vec<f64>]) -> Result<Modes> {
+        let n = self.phi.nrows();
+        let bad = |name, value: f64, reason: String| NewmarkError::InvalidParameter {
+            name,
+            value,
+            reason,
+        };
+        if self.phi.ncols() != n || self.lambda.len() != n {
+            return Err(bad(
+                "modes",
+                self.phi.ncols() as f64,
+                format!("truncation with static correction needs all {n} modes"),
+            ));
+        }
+        if keep == 0 || keep > n {
+            return Err(bad("keep", keep as f64, format!("must be in 1..={n}")));
+        }
+        if keep == n {
+            return Ok(self.clone());
+        }
+        if let Some(i) = (keep..n).find(|&i| !(self.lambda[i] > 0.0)) {
+            return Err(bad(
+                "keep",
+                keep as f64,
+                format!(
+                    "dropped mode {i} has λ = {} ≤ 0 (keep rigid-body modes)",
+                    self.lambda[i]
+                ),
+            ));
+        }
+        let y = self.dropped_flexibility(keep, loads)?;
+        let q = orthonormal_columns(&y)?;
+        let d = n - keep;
+        let lambda_d = &self.lambda[keep..];
+        let kq = Mat::from_fn(d, q.ncols(), |i, j| lambda_d[i] * q[(i, j)]);
+        let ksub = q.transpose() * &kq;
+        let ksub = Mat::from_fn(ksub.nrows(), ksub.ncols(), |i, j| {
+            0.5 * (ksub[(i, j)] + ksub[(j, i)])
+        });
+        let evd = ksub
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| CoreError::Backend(format!("residual modes eigen: {e:?}")))?;
+        let residual = self.phi.subcols(keep, d) * (&q * evd.U());
+        let p = q.ncols();
+        let mut phi = Mat::zeros(n, keep + p);
+        phi.subcols_mut(0, keep)
+            .copy_from(self.phi.subcols(0, keep));
+        phi.subcols_mut(keep, p).copy_from(&residual);
+        let mut lambda = self.lambda[..keep].to_vec();
+        lambda.extend((0..p).map(|i| evd.S()[i]));
+        Ok(Modes { lambda, phi })
+    }
+
+    /// `Λ_d⁻¹ Φ_dᵀ f` of every load (columns scaled to unit length, zero
+    /// columns left out): the dropped modes' static response, d × p.
+    fn dropped_flexibility(&self, keep: usize, loads: &[Vec<f64>]) -> Result<Mat<f64>> {
+        let n = self.phi.nrows();
+        let d = n - keep;
+        let mut cols: Vec<Vec<f64>> = Vec::with_capacity(loads.len());
+        for (j, f) in loads.iter().enumerate() {
+            check_len("truncation load", n, f.len())?;
+            if let Some(i) = f.iter().position(|v| !v.is_finite()) {
+                return Err(NewmarkError::InvalidParameter {
+                    name: "truncation load",
+                    value: f[i],
+                    reason: format!("load {j}, entry {i} is not finite"),
+                });
+            }
+            let nz: Vec<(usize, f64)> = f
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(i, v)| (i, *v))
+                .collect();
+            let col: Vec<f64> = (keep..n)
+                .map(|i| {
+                    nz.iter().map(|&(k, v)| self.phi[(k, i)] * v).sum::<f64>() / self.lambda[i]
+                })
+                .collect();
+            let norm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if norm > 0.0 {
+                cols.push(col.iter().map(|v| v / norm).collect());
+            }
+        }
+        Ok(Mat::from_fn(d, cols.len(), |i, j| cols[j][i]))
+    }
+}
+
+/// An orthonormal basis of the column space of `y` (left singular vectors
+/// above [`RESIDUAL_RANK_TOLERANCE`] of the largest singular value).
+fn orthonormal_columns(y: &Mat<f64>) -> Result<Mat<f64>> {
+    if y.ncols() == 0 {
+        return Ok(Mat::zeros(y.nrows(), 0));
+    }
+    let svd = y
+        .thin_svd()
+        .map_err(|e| CoreError::Backend(format!("residual directions SVD: {e:?}")))?;
+    let s = svd.S();
+    let smax = (0..y.ncols().min(y.nrows()))
+        .map(|i| s[i])
+        .fold(0.0, f64::max);
+    let rank = (0..y.ncols().min(y.nrows()))
+        .filter(|&i| s[i] > RESIDUAL_RANK_TOLERANCE * smax)
+        .count();
+    Ok(svd.U().subcols(0, rank).to_owned())
+}
+
 /// [`LowRankSystem`] over a [`DiagonalBase`] in modal coordinates `q`
 /// (`u = Φ q`, unit modal masses), plus the transforms. The state the
 /// integrator advances is `q`; use [`ModalSystem::to_modal`] for initial

@@ -300,7 +300,10 @@ pub fn amplitude_spectrum(
         .iter()
         .enumerate()
         .map(|(k, c)| {
-            let m = c.norm() * scale;
+            // |c| as √(re² + im²): `norm` (hypot) guards against overflow
+            // that finite samples cannot reach (|c| ≤ n·max|x|), at several
+            // times the cost; the two differ by at most an ulp
+            let m = (c.re * c.re + c.im * c.im).sqrt() * scale;
             if k == 0 || Some(k) == nyquist {
                 m
             } else {

@@ -1428,7 +1428,8 @@ struct RotorTorque {
 
 impl RotorTorque {
     /// Sample `torque` on the grid over `[0, duration_s]`. Cost: one torque
-    /// evaluation per grid step (`duration / TORQUE_STEP_S + 2`).
+    /// evaluation per grid step (`duration / TORQUE_STEP_S + 2`), the
+    /// turbulence by its recurrence (`AeroTorque::torques_on_grid`).
     fn new(
         torque: &AeroTorque,
         b: &[f64],
@@ -1440,13 +1441,9 @@ impl RotorTorque {
         } else {
             (duration_s / TORQUE_STEP_S).ceil() as usize + 2
         };
-        let mut samples = Vec::with_capacity(n);
-        for k in 0..n {
-            samples.push(torque.torque(k as f64 * TORQUE_STEP_S, None)?);
-        }
         Ok(RotorTorque {
             dir: nonzero_entries(b),
-            samples,
+            samples: torque.torques_on_grid(TORQUE_STEP_S, n)?,
         })
     }
 

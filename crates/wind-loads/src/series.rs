@@ -16,6 +16,17 @@ use crate::error::{Result, WindError, finite, positive};
 pub trait WindSpeed: Send + Sync {
     /// Value (m/s) at time `t` (s).
     fn speed(&self, t: f64) -> Result<f64>;
+
+    /// Values (m/s) at the uniform grid `t_k = k·h` (s), `k = 0 … out.len() − 1`,
+    /// written into `out`. The default calls [`WindSpeed::speed`] per point;
+    /// a synthesised turbulence overrides it with a cheaper recurrence
+    /// (docs/theory/wind-loads.md §1).
+    fn speeds_on_grid(&self, h: f64, out: &mut [f64]) -> Result<()> {
+        for (k, v) in out.iter_mut().enumerate() {
+            *v = self.speed(k as f64 * h)?;
+        }
+        Ok(())
+    }
 }
 
 /// A constant wind speed (m/s).

@@ -192,19 +192,42 @@ impl AeroTorque {
         for d in &self.disturbances {
             v += d.speed(t)?;
         }
-        if !(v.is_finite() && v > 0.0) {
-            return Err(WindError::NonPositiveWind {
-                value: v,
-                time: t,
-                origin: " (free wind plus disturbances)".into(),
-            });
-        }
-        Ok(v)
+        checked_hub_wind(v, t)
     }
 
     /// Evaluate every term at time `t` (s); `azimuth` as in [`Self::azimuth_at`].
     pub fn components(&self, t: f64, azimuth: Option<f64>) -> Result<TorqueComponents> {
         let v = self.hub_wind(t)?;
+        self.components_at_wind(t, v, azimuth)
+    }
+
+    /// The total torque (N·m) at the uniform grid `t_k = k·h` (s), `k = 0 …
+    /// n − 1`, azimuth from the constant rotor speed: [`Self::torque`] at each
+    /// point, with the hub wind sampled by [`WindSpeed::speeds_on_grid`] (a
+    /// turbulence's recurrence instead of a sine per harmonic and point; equal
+    /// to rounding, about 1e-13 of the wind).
+    pub fn torques_on_grid(&self, h: f64, n: usize) -> Result<Vec<f64>> {
+        let mut v = vec![0.0; n];
+        self.wind.speeds_on_grid(h, &mut v)?;
+        let mut dv = vec![0.0; n];
+        for d in &self.disturbances {
+            d.speeds_on_grid(h, &mut dv)?;
+            for (a, b) in v.iter_mut().zip(&dv) {
+                *a += b;
+            }
+        }
+        v.iter()
+            .enumerate()
+            .map(|(k, &vk)| {
+                let t = k as f64 * h;
+                let vk = checked_hub_wind(vk, t)?;
+                Ok(self.components_at_wind(t, vk, None)?.total_n_m)
+            })
+            .collect()
+    }
+
+    /// Every term at time `t` (s) for the hub wind `v` (m/s).
+    fn components_at_wind(&self, t: f64, v: f64, azimuth: Option<f64>) -> Result<TorqueComponents> {
         let theta = self.azimuth_at(t, azimuth)?;
         let tb = &self.turbine;
         if !tb.check_wind(v, t)? {
@@ -271,6 +294,19 @@ impl AeroTorque {
     }
 }
 
+/// `v` (m/s) if it is a finite positive hub wind at `t` (s).
+fn checked_hub_wind(v: f64, t: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(WindError::NonPositiveWind {
+            value: v,
+            time: t,
+            origin: " (free wind plus disturbances)".into(),
+        })
+    }
+}
+
 /// The aerodynamic torque applied on one DOF, as an [`fe_core::Excitation`].
 #[derive(Debug)]
 pub struct AeroTorqueLoad {
@@ -319,6 +355,31 @@ impl Excitation for AeroTorqueLoad {
 mod tests {
     use super::*;
     use crate::series::HarmonicWind;
+
+    /// The grid sampling equals pointwise [`AeroTorque::torque`] with
+    /// turbulence, shear, shadow and a harmonic disturbance (relative 1e-11:
+    /// the turbulence's ~1e-13 of V₀ times the torque's sensitivity,
+    /// dT/dV · V/T ≈ 3).
+    #[test]
+    fn torques_on_grid_equal_pointwise_torques() {
+        let tb = Turbine::paper_1p5mw();
+        let m = AeroTorque::new(tb)
+            .unwrap()
+            .with_wind(crate::turbulence::Turbulence::new(Default::default()).unwrap())
+            .with_disturbance(HarmonicWind {
+                amplitude_m_s: 0.4,
+                frequency_hz: 0.1,
+                phase_rad: 0.3,
+            })
+            .with_shear(true)
+            .with_shadow(true);
+        let h = 2.5e-4;
+        let grid = m.torques_on_grid(h, 40_001).unwrap();
+        for (k, g) in grid.iter().enumerate() {
+            let want = m.torque(k as f64 * h, None).unwrap();
+            assert!((g - want).abs() <= 1e-11 * want.abs(), "{k}: {g} vs {want}");
+        }
+    }
 
     #[test]
     fn uniform_wind_gives_steady_torque() {

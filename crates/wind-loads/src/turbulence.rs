@@ -309,24 +309,100 @@ impl Turbulence {
     }
 }
 
+/// Samples between exact re-evaluations of the harmonics' phases in
+/// [`Turbulence::values_on_grid`]: the rotation recurrence's rounding grows
+/// by about an ulp per step, so 512 steps keep it near 1e-13.
+const GRID_ANCHOR: usize = 512;
+
+impl Turbulence {
+    /// Eq. 14 at the uniform grid `t_k = k·h` (s) into `out` (m/s), equal to
+    /// [`Turbulence::value`] at each point to rounding (about 1e-13 of V₀).
+    ///
+    /// Each harmonic is advanced by a rotation, `(cos, sin)(θ + ωh) =
+    /// R(ωh)(cos, sin)(θ)`, over blocks of [`GRID_ANCHOR`] samples whose
+    /// first phase is evaluated exactly: four multiply-adds per harmonic and
+    /// sample instead of a sine (the inner loop runs over the harmonics and
+    /// vectorises). Cost O(N·K) flops for N harmonics and K samples, plus
+    /// N·K/512 sine-cosine pairs.
+    pub fn values_on_grid(&self, h: f64, out: &mut [f64]) {
+        let n = self.amps.len();
+        let (step_cos, step_sin): (Vec<f64>, Vec<f64>) = self
+            .omegas
+            .iter()
+            .map(|w| {
+                let (s, c) = (w * h).sin_cos();
+                (c, s)
+            })
+            .unzip();
+        let (mut c, mut s) = (vec![0.0; n], vec![0.0; n]);
+        let v0 = self.params.mean_speed_m_s;
+        for (b, block) in out.chunks_mut(GRID_ANCHOR).enumerate() {
+            let t0 = (b * GRID_ANCHOR) as f64 * h;
+            for i in 0..n {
+                (s[i], c[i]) = (self.omegas[i] * t0 + self.phases[i]).sin_cos();
+            }
+            for v in block.iter_mut() {
+                let mut sum = 0.0;
+                for i in 0..n {
+                    sum += self.amps[i] * s[i];
+                    let (ci, si) = (c[i], s[i]);
+                    c[i] = ci * step_cos[i] - si * step_sin[i];
+                    s[i] = si * step_cos[i] + ci * step_sin[i];
+                }
+                *v = v0 * (1.0 + sum);
+            }
+        }
+    }
+}
+
+/// A synthesised speed that must stay positive.
+fn positive_speed(v: f64, t: f64) -> Result<f64> {
+    if v > 0.0 && v.is_finite() {
+        Ok(v)
+    } else {
+        Err(WindError::NonPositiveWind {
+            value: v,
+            time: t,
+            origin: " (synthesised turbulence; lower the intensity)".into(),
+        })
+    }
+}
+
 impl WindSpeed for Turbulence {
     fn speed(&self, t: f64) -> Result<f64> {
-        let v = self.value(t);
-        if v > 0.0 && v.is_finite() {
-            Ok(v)
-        } else {
-            Err(WindError::NonPositiveWind {
-                value: v,
-                time: t,
-                origin: " (synthesised turbulence; lower the intensity)".into(),
-            })
+        positive_speed(self.value(t), t)
+    }
+
+    fn speeds_on_grid(&self, h: f64, out: &mut [f64]) -> Result<()> {
+        self.values_on_grid(h, out);
+        for (k, &v) in out.iter().enumerate() {
+            positive_speed(v, k as f64 * h)?;
         }
+        Ok(())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The recurrence equals the pointwise formula: 200,001 samples at
+    /// 0.25 ms (50 s, 390 blocks), worst 1e-12 of V₀ allowed (rounding of
+    /// 512 rotations, ~1e-13, plus that of the exact sines at t ≈ 50 s).
+    #[test]
+    fn grid_values_equal_pointwise_values() {
+        let t = Turbulence::new(TurbulenceParams::default()).unwrap();
+        let h = 2.5e-4;
+        let mut grid = vec![0.0; 200_001];
+        t.speeds_on_grid(h, &mut grid).unwrap();
+        let v0 = t.params().mean_speed_m_s;
+        let worst = grid
+            .iter()
+            .enumerate()
+            .map(|(k, g)| (g - t.value(k as f64 * h)).abs() / v0)
+            .fold(0.0f64, f64::max);
+        assert!(worst < 1e-12, "{worst}");
+    }
 
     #[test]
     fn spectra_share_zero_frequency_limit() {

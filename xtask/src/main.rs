@@ -10,12 +10,16 @@
 //! * `check-deps`: fail when a leaf crate depends on another leaf crate, or
 //!   a crate other than xtask on `flexdrive-validation` (dev-dependencies of
 //!   tests excepted).
+//! * `bench [--criterion] [--write-readme] [--json FILE] [--paths a,b]`:
+//!   callgrind instruction counts and native times per operation of the
+//!   drive train's hot paths (see `bench.rs`).
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
 use validation::{CaseContext, case, error_chain};
 
+mod bench;
 mod report;
 use report::fmt_num;
 
@@ -52,9 +56,10 @@ fn main() -> ExitCode {
         Some("refgen") => refgen(&args[1..]),
         Some("check-deps") => check_deps(),
         Some("calibrate") => calibrate(&args[1..]),
+        Some("bench") => bench::bench(&args[1..]),
         _ => {
             eprintln!(
-                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps | calibrate [--bound B] [--holdout M,M,...]>"
+                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps | calibrate [--bound B] [--holdout M,M,...] | bench [--criterion] [--write-readme] [--json FILE] [--paths a,b]>"
             );
             return ExitCode::from(2);
         }

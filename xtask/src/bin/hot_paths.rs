@@ -1,4 +1,4 @@
-//! `hot-paths <path> <count>`: the harness that `cargo xtask bench` runs
+//! `hot-paths <path> <count> [--setup-cache DIR]`: the harness that `cargo xtask bench` runs
 //! natively and under callgrind. It builds the built-in li2019 1.5 MW drive
 //! train (set-up), then runs `count` operations of one hot path and prints
 //! `seconds <s>`, the wall time of the operations and of the per-call
@@ -7,12 +7,15 @@
 //! Paths: `reduced-step` and `full-step` (one simulation of `count` time
 //! steps under all excitations), `reduction` (`count` builds of the reduced
 //! model, cache off), `modal` (`count` solves of the reduced model's lowest
-//! 12 modes).
+//! 12 modes). With `--setup-cache DIR` the reduced model that the step and
+//! modal paths start from is read from (or stored in) the reduction cache
+//! `DIR`, which shortens their set-up; the `reduction` path never uses it.
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use drivetrain::config::LoadedConfig;
+use drivetrain::model::cache::ReductionCache;
 use drivetrain::model::{Drivetrain, ModelKind};
 use drivetrain::simulate::{ExcitationSet, SimOptions, simulate};
 
@@ -31,8 +34,12 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &[String]) -> Result<()> {
-    let [path, count] = args else {
-        bail!("usage: hot-paths <reduced-step|full-step|reduction|modal> <count>");
+    let (path, count, cache) = match args {
+        [p, c] => (p, c, ReductionCache::Off),
+        [p, c, flag, dir] if flag == "--setup-cache" => (p, c, ReductionCache::Dir(dir.into())),
+        _ => bail!(
+            "usage: hot-paths <reduced-step|full-step|reduction|modal> <count> [--setup-cache DIR]"
+        ),
     };
     let count: usize = count
         .parse()
@@ -41,7 +48,10 @@ fn run(args: &[String]) -> Result<()> {
         bail!("count must be ≥ 1");
     }
     let cfg = LoadedConfig::builtin().context("built-in description")?;
-    let dt = Drivetrain::build(&cfg).context("building the drive train")?;
+    let mut dt = Drivetrain::build(&cfg).context("building the drive train")?;
+    if path != "reduction" {
+        dt = dt.with_cache(cache);
+    }
     let seconds = match path.as_str() {
         "reduced-step" => steps(&dt, ModelKind::Reduced, count)?,
         "full-step" => steps(&dt, ModelKind::Full, count)?,

@@ -37,38 +37,42 @@ struct HotPath {
     op: &'static str,
 }
 
-/// The measured hot paths. A full-model step under callgrind takes about a
-/// second, a reduction minutes: their counts are small.
-const PATHS: &[HotPath] = &[
-    HotPath {
-        name: "reduced-step",
-        counts: (2000, 4000),
-        native_counts: (2000, 6000),
-        repeats: 3,
-        op: "one time step of the reduced model (modal coordinates), all excitations, Δt = 5·10⁻⁵ s, channels recorded",
-    },
-    HotPath {
-        name: "full-step",
-        counts: (20, 40),
-        native_counts: (20, 60),
-        repeats: 3,
-        op: "one time step of the full model (sparse), same options",
-    },
-    HotPath {
-        name: "reduction",
-        counts: (0, 1),
-        native_counts: (1, 2),
-        repeats: 1,
-        op: "one build of the reduced model (two-level Craig–Bampton of every component, cache off)",
-    },
-    HotPath {
-        name: "modal",
-        counts: (1, 3),
-        native_counts: (5, 25),
-        repeats: 3,
-        op: "the lowest 12 modes of the reduced model",
-    },
+/// What one operation of each path is, in the order of [`PATHS`].
+const OPS: [&str; 4] = [
+    "one time step of the reduced model (modal coordinates), all excitations, Δt = 5·10⁻⁵ s, channels recorded",
+    "one time step of the full model (sparse), same options",
+    "the lowest 12 modes of the reduced model",
+    "one build of the reduced model (two-level Craig–Bampton of every component, cache off)",
 ];
+
+/// The measured hot paths, in the order they are measured: name, callgrind
+/// counts, native counts, native runs per count. A full-model step under
+/// callgrind takes about a second, a reduction tens of minutes: their counts
+/// are small, and the reduction comes last.
+const PATHS: &[HotPath] = &[
+    HotPath::new("reduced-step", (2000, 4000), (2000, 6000), 3, OPS[0]),
+    HotPath::new("full-step", (20, 40), (20, 60), 3, OPS[1]),
+    HotPath::new("modal", (1, 3), (5, 25), 3, OPS[2]),
+    HotPath::new("reduction", (0, 1), (1, 2), 1, OPS[3]),
+];
+
+impl HotPath {
+    const fn new(
+        name: &'static str,
+        counts: (usize, usize),
+        native_counts: (usize, usize),
+        repeats: usize,
+        op: &'static str,
+    ) -> Self {
+        HotPath {
+            name,
+            counts,
+            native_counts,
+            repeats,
+            op,
+        }
+    }
+}
 
 /// The criterion benchmarks of the hot paths: (package, bench target).
 const CRITERION: &[(&str, &str)] = &[
@@ -334,12 +338,7 @@ fn measure(harness: &Path, work: &Path, p: &HotPath) -> Result<Measured> {
             p.name
         );
     }
-    eprintln!(
-        "bench: {}: callgrind {n1}, {n2} ops ({:.0} s in all)",
-        p.name,
-        t0.elapsed().as_secs_f64()
-    );
-    Ok(Measured {
+    let m = Measured {
         path: p.name.into(),
         op: p.op.into(),
         callgrind_counts: [n1, n2],
@@ -348,7 +347,15 @@ fn measure(harness: &Path, work: &Path, p: &HotPath) -> Result<Measured> {
         native_counts: [m1, m2],
         native_seconds: [s1, s2],
         seconds_per_op: per_op(s1, s2, m1, m2)?,
-    })
+    };
+    eprintln!(
+        "bench: {}: callgrind {n1}, {n2} ops: {} instructions per op, native {} per op ({:.0} s in all)",
+        p.name,
+        grouped(m.instructions_per_op),
+        duration(m.seconds_per_op),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(m)
 }
 
 /// The cost of one operation from the costs `x1`, `x2` of `n1` < `n2`

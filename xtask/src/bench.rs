@@ -14,7 +14,10 @@
 //! Options: `--criterion` also runs the criterion benchmarks of the hot paths;
 //! `--write-readme` replaces the block between `<!-- bench:begin -->` and
 //! `<!-- bench:end -->` in the root README.md with the table; `--json FILE`
-//! writes the numbers; `--paths a,b` measures only those paths.
+//! writes the numbers; `--paths a,b` measures only those paths; `--reuse`
+//! takes a callgrind output left by an earlier run of the same command (same
+//! harness, path and count) instead of running it again, for resuming a run
+//! that stopped (the harness and the library must not have changed since).
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -114,6 +117,7 @@ struct Options {
     write_readme: bool,
     json: Option<PathBuf>,
     paths: Vec<&'static HotPath>,
+    reuse: bool,
 }
 
 fn options(args: &[String]) -> Result<Options> {
@@ -122,16 +126,18 @@ fn options(args: &[String]) -> Result<Options> {
         write_readme: false,
         json: None,
         paths: PATHS.iter().collect(),
+        reuse: false,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--criterion" => o.criterion = true,
             "--write-readme" => o.write_readme = true,
+            "--reuse" => o.reuse = true,
             "--json" => o.json = Some(it.next().context("--json needs a file")?.into()),
             "--paths" => o.paths = select(it.next().context("--paths needs a list")?)?,
             other => bail!(
-                "bench: unknown option {other:?} (--criterion, --write-readme, --json FILE, --paths a,b)"
+                "bench: unknown option {other:?} (--criterion, --write-readme, --json FILE, --paths a,b, --reuse)"
             ),
         }
     }
@@ -152,7 +158,7 @@ fn select(list: &str) -> Result<Vec<&'static HotPath>> {
         .collect()
 }
 
-/// `cargo xtask bench [--criterion] [--write-readme] [--json FILE] [--paths a,b]`.
+/// `cargo xtask bench [--criterion] [--write-readme] [--json FILE] [--paths a,b] [--reuse]`.
 pub fn bench(args: &[String]) -> Result<bool> {
     let o = options(args)?;
     let valgrind = valgrind_version()?;
@@ -164,7 +170,7 @@ pub fn bench(args: &[String]) -> Result<bool> {
     std::fs::create_dir_all(&work).with_context(|| format!("creating {}", work.display()))?;
     let mut paths = Vec::new();
     for p in &o.paths {
-        paths.push(measure(&harness, &work, p)?);
+        paths.push(measure(&harness, &work, p, o.reuse)?);
     }
     let report = Report {
         valgrind,
@@ -311,8 +317,36 @@ fn harness_seconds(out: &str) -> Result<f64> {
 }
 
 /// The instructions of `count` operations, one callgrind process.
-fn callgrind_instructions(harness: &Path, work: &Path, p: &HotPath, count: usize) -> Result<u64> {
+/// With `reuse`, an earlier output of the same command is read instead.
+fn callgrind_instructions(
+    harness: &Path,
+    work: &Path,
+    p: &HotPath,
+    count: usize,
+    reuse: bool,
+) -> Result<u64> {
     let file = work.join(format!("callgrind.{}.{count}.out", p.name));
+    let cache = work.join("cache");
+    let cmd = format!(
+        "{} {} {count} --setup-cache {}",
+        harness.display(),
+        p.name,
+        cache.display()
+    );
+    let earlier = match reuse {
+        true => std::fs::read_to_string(&file).ok(),
+        false => None,
+    };
+    if let Some(text) = earlier {
+        let same = text
+            .lines()
+            .find_map(|l| l.strip_prefix("cmd:"))
+            .is_some_and(|c| c.trim() == cmd);
+        if same {
+            eprintln!("bench: reusing {}", file.display());
+            return callgrind_total(&text).with_context(|| file.display().to_string());
+        }
+    }
     let c = harness_command(harness, work, p.name, count, Some(&file));
     let what = format!("callgrind on hot-paths {} {count}", p.name);
     run_checked(c, &what)?;
@@ -322,7 +356,7 @@ fn callgrind_instructions(harness: &Path, work: &Path, p: &HotPath, count: usize
 }
 
 /// Measure one path: callgrind at both counts, then the native times.
-fn measure(harness: &Path, work: &Path, p: &HotPath) -> Result<Measured> {
+fn measure(harness: &Path, work: &Path, p: &HotPath, reuse: bool) -> Result<Measured> {
     let (n1, n2) = p.counts;
     let t0 = std::time::Instant::now();
     // the native runs first: they fill the reduction cache of the set-up
@@ -330,8 +364,8 @@ fn measure(harness: &Path, work: &Path, p: &HotPath) -> Result<Measured> {
     let s1 = native_seconds(harness, work, p, m1)?;
     let s2 = native_seconds(harness, work, p, m2)?;
     eprintln!("bench: {}: native {m1}, {m2} ops", p.name);
-    let i1 = callgrind_instructions(harness, work, p, n1)?;
-    let i2 = callgrind_instructions(harness, work, p, n2)?;
+    let i1 = callgrind_instructions(harness, work, p, n1, reuse)?;
+    let i2 = callgrind_instructions(harness, work, p, n2, reuse)?;
     if i2 < i1 {
         bail!(
             "{}: {n2} operations took fewer instructions ({i2}) than {n1} ({i1})",

@@ -10,7 +10,7 @@
 //! * `check-deps`: fail when a leaf crate depends on another leaf crate, or
 //!   a crate other than xtask on `flexdrive-validation` (dev-dependencies of
 //!   tests excepted).
-//! * `bench [--criterion] [--write-readme] [--json FILE] [--paths a,b]`:
+//! * `bench [--criterion] [--write-readme] [--json FILE] [--paths a,b] [--reuse]`:
 //!   callgrind instruction counts and native times per operation of the
 //!   drive train's hot paths (see `bench.rs`).
 use std::path::{Path, PathBuf};
@@ -59,7 +59,7 @@ fn main() -> ExitCode {
         Some("bench") => bench::bench(&args[1..]),
         _ => {
             eprintln!(
-                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps | calibrate [--bound B] [--holdout M,M,...] | bench [--criterion] [--write-readme] [--json FILE] [--paths a,b]>"
+                "usage: cargo xtask <validate [--filter S] [--report FILE] | refgen [--filter S] | check-deps | calibrate [--bound B] [--holdout M,M,...] | bench [--criterion] [--write-readme] [--json FILE] [--paths a,b] [--reuse]>"
             );
             return ExitCode::from(2);
         }

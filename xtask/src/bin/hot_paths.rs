@@ -7,7 +7,7 @@
 //! Paths: `reduced-step` and `full-step` (one simulation of `count` time
 //! steps under all excitations), `reduction` (`count` builds of the reduced
 //! model, cache off), `modal` (`count` solves of the reduced model's lowest
-//! 12 modes). With `--setup-cache DIR` the reduced model that the step and
+//! 12 modes); a count of 0 (not for the steps) measures the set-up alone. With `--setup-cache DIR` the reduced model that the step and
 //! modal paths start from is read from (or stored in) the reduction cache
 //! `DIR`, which shortens their set-up; the `reduction` path never uses it.
 use std::process::ExitCode;
@@ -44,8 +44,8 @@ fn run(args: &[String]) -> Result<()> {
     let count: usize = count
         .parse()
         .with_context(|| format!("count {count:?} is not a whole number"))?;
-    if count == 0 {
-        bail!("count must be ≥ 1");
+    if count == 0 && path.ends_with("-step") {
+        bail!("a simulation needs at least one step");
     }
     let cfg = LoadedConfig::builtin().context("built-in description")?;
     let mut dt = Drivetrain::build(&cfg).context("building the drive train")?;

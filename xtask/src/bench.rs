@@ -317,7 +317,8 @@ fn harness_seconds(out: &str) -> Result<f64> {
 }
 
 /// The instructions of `count` operations, one callgrind process.
-/// With `reuse`, an earlier output of the same command is read instead.
+/// With `reuse`, an earlier output of the same command is read instead (a
+/// failed run leaves none).
 fn callgrind_instructions(
     harness: &Path,
     work: &Path,
@@ -349,7 +350,11 @@ fn callgrind_instructions(
     }
     let c = harness_command(harness, work, p.name, count, Some(&file));
     let what = format!("callgrind on hot-paths {} {count}", p.name);
-    run_checked(c, &what)?;
+    if let Err(e) = run_checked(c, &what) {
+        // callgrind writes its file when the harness fails too: never reuse it
+        let _ = std::fs::remove_file(&file);
+        return Err(e);
+    }
     let text =
         std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
     callgrind_total(&text).with_context(|| file.display().to_string())

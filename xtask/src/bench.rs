@@ -175,9 +175,7 @@ pub fn bench(args: &[String]) -> Result<bool> {
     let report = Report {
         valgrind,
         rayon_threads: 1,
-        command: format!("cargo xtask bench {}", args.join(" "))
-            .trim_end()
-            .into(),
+        command: command_line(args),
         paths,
     };
     let md = markdown(&report);
@@ -198,6 +196,22 @@ pub fn bench(args: &[String]) -> Result<bool> {
         return criterion();
     }
     Ok(true)
+}
+
+/// The command that measured, without `--json FILE` (where the numbers
+/// went does not change them).
+fn command_line(args: &[String]) -> String {
+    let mut kept = vec!["cargo xtask bench"];
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--json" => {
+                it.next();
+            }
+            a => kept.push(a),
+        }
+    }
+    kept.join(" ")
 }
 
 /// The valgrind program: `$VALGRIND`, else `valgrind` on the PATH.

@@ -319,7 +319,7 @@ impl Turbulence {
     /// [`Turbulence::value`] at each point to rounding (about 1e-13 of V₀).
     ///
     /// Each harmonic is advanced by a rotation, `(cos, sin)(θ + ωh) =
-    /// R(ωh)(cos, sin)(θ)`, over blocks of [`GRID_ANCHOR`] samples whose
+    /// R(ωh)(cos, sin)(θ)`, over blocks of 512 samples whose
     /// first phase is evaluated exactly: four multiply-adds per harmonic and
     /// sample instead of a sine (the inner loop runs over the harmonics and
     /// vectorises). Cost O(N·K) flops for N harmonics and K samples, plus

@@ -302,7 +302,12 @@ impl ShaftConfig {
         )?;
         for (i, seg) in self.segments.iter().enumerate() {
             let k = |key: &str| format!("shafts.{name}.segments[{i}].{key}");
-            positive(&k("outer_diameter_m"), seg.outer_diameter_m, 20.0)?;
+            within(
+                &k("outer_diameter_m"),
+                seg.outer_diameter_m,
+                MIN_SHAFT_DIAMETER_M,
+                20.0,
+            )?;
             positive(&k("length_m"), seg.length_m, MAX_LENGTH_M)?;
             within(&k("inner_diameter_m"), seg.inner_diameter_m, 0.0, 20.0)?;
             if seg.inner_diameter_m >= seg.outer_diameter_m {
@@ -776,6 +781,12 @@ impl ExcitationsConfig {
         Ok(())
     }
 }
+
+/// Smallest shaft outer diameter accepted (m): a beam's bending stiffness
+/// falls as d⁴, so a thinner "shaft" in a drive train is a mechanism that
+/// the reduction refuses later (found by the accepted-descriptions property
+/// test: 1e-9 m passed the check and failed the reduction).
+pub const MIN_SHAFT_DIAMETER_M: f64 = 1e-3;
 
 /// Smallest and largest time step (s).
 pub const DT_RANGE_S: (f64, f64) = (1e-8, 1e-2);

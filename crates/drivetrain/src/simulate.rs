@@ -192,14 +192,18 @@ impl SimOptions {
         }
     }
 
-    /// The modal truncation's cut-off (Hz): [`SimOptions::modal_cutoff`]
-    /// times the highest mesh frequency at [`SimOptions::fastest_rpm`].
-    pub fn cutoff_hz(&self, gb: &crate::topology::Gearbox) -> Option<f64> {
-        let fmax = gb
-            .mesh_frequencies_hz(self.fastest_rpm())
+    /// The highest mesh frequency of the run (Hz), at
+    /// [`SimOptions::fastest_rpm`].
+    pub fn highest_mesh_hz(&self, gb: &crate::topology::Gearbox) -> f64 {
+        gb.mesh_frequencies_hz(self.fastest_rpm())
             .into_iter()
-            .fold(0.0, f64::max);
-        self.modal_cutoff.map(|c| c * fmax)
+            .fold(0.0, f64::max)
+    }
+
+    /// The modal truncation's cut-off (Hz): [`SimOptions::modal_cutoff`]
+    /// times [`SimOptions::highest_mesh_hz`].
+    pub fn cutoff_hz(&self, gb: &crate::topology::Gearbox) -> Option<f64> {
+        self.modal_cutoff.map(|c| c * self.highest_mesh_hz(gb))
     }
 
     /// Drive the run by the OpenFAST window `d`: its duration and mean
@@ -260,17 +264,15 @@ impl SimOptions {
             ));
         }
         self.validate_openfast()?;
-        if let Some(c) = self.modal_cutoff {
-            if !(c > 0.0 && c <= MAX_MODAL_CUTOFF) {
-                return bad(format!(
-                    "--modal-cutoff {c}: must be above 0 and at most {MAX_MODAL_CUTOFF} (a multiple \
-                     of the highest mesh frequency), or none"
-                ));
-            }
+        if let Some(v) = self.modal_cutoff {
+            c(crate::checks::positive(
+                "--modal-cutoff",
+                v,
+                MAX_MODAL_CUTOFF,
+            ))?;
         }
         let fastest = self.fastest_rpm();
-        let f = gb.mesh_frequencies_hz(fastest);
-        let fmax = f.iter().copied().fold(0.0, f64::max);
+        let fmax = self.highest_mesh_hz(gb);
         let spp = 1.0 / (fmax * self.dt_s);
         if !(spp >= Self::MIN_STEPS_PER_MESH_PERIOD) {
             let need = 1.0 / (Self::MIN_STEPS_PER_MESH_PERIOD * fmax);
@@ -784,6 +786,11 @@ impl<'a> Setup<'a> {
         }
     }
 
+    /// The platform moves in this run (harmonic motions or a series).
+    fn platform_moves(&self) -> bool {
+        !(self.motion.harmonics.is_empty() && self.motion.series.is_none())
+    }
+
     /// Every fixed spatial direction of the run's load in model coordinates
     /// (length `n`): the rotor torque's (or an OpenFAST run's load
     /// directions and turning-frame inertia), and the platform motions' mass
@@ -798,7 +805,7 @@ impl<'a> Setup<'a> {
             }
             None => vec![dense(&[(self.rotor, 1.0)])],
         };
-        if !(self.motion.harmonics.is_empty() && self.motion.series.is_none()) {
+        if self.platform_moves() {
             out.extend(self.mr.iter().cloned());
         }
         out
@@ -828,7 +835,7 @@ impl<'a> Setup<'a> {
                 )?);
             }
         }
-        if !(self.motion.harmonics.is_empty() && self.motion.series.is_none()) {
+        if self.platform_moves() {
             let base = BaseExcitation::from_mass_influence(mr, self.motion.clone())
                 .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?;
             sum = sum.with(base);

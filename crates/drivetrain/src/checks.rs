@@ -367,20 +367,38 @@ fn spring_ok(what: &str, k: &[f64; 6], c: &[f64; 6]) -> Check {
     Ok(())
 }
 
+/// Least radial stiffness of a planet bearing (N/m, entries 0 and 1) and
+/// least tilting stiffness (N·m/rad, entries 3 and 4). The meshes hold a
+/// planet only along their lines of action and, through the helix, about
+/// one tilt axis: a radial or tilt entry of 0 or 10⁻⁹ left li2019's planets
+/// floating (10⁹ m at step 0, stopped by the integrator's divergence
+/// guard), while 10⁴ N/m and 10³ N·m/rad run. Real planet bearings are
+/// 10⁸–10¹⁰ N/m and 10⁶–10⁹ N·m/rad; the axial entry (2) and the spin
+/// entry (5) may be 0.
+pub const MIN_PLANET_BEARING_STIFFNESS: [f64; 2] = [1e4, 1e3];
+
 impl SpringConfig {
-    /// The planet bearing: bounded values, radial stiffness > 0 (else the
-    /// planets float), the rating.
+    /// The planet bearing: bounded values, radial and tilting stiffness at
+    /// least [`MIN_PLANET_BEARING_STIFFNESS`] (else the planets float), the
+    /// rating.
     pub fn validate(&self, what: &str) -> Check {
         spring_ok(what, &self.stiffness, &self.damping)?;
         if let Some(r) = &self.rating {
             r.validate(&format!("{what}.rating"))?;
         }
-        for i in 0..2 {
-            positive(
+        for (i, least) in [0, 1, 3, 4].into_iter().zip([
+            MIN_PLANET_BEARING_STIFFNESS[0],
+            MIN_PLANET_BEARING_STIFFNESS[0],
+            MIN_PLANET_BEARING_STIFFNESS[1],
+            MIN_PLANET_BEARING_STIFFNESS[1],
+        ]) {
+            within(
                 &format!("{what}.stiffness[{i}]"),
                 self.stiffness[i],
+                least,
                 MAX_STIFFNESS,
-            )?;
+            )
+            .map_err(|m| format!("{m} (the meshes do not hold a planet radially or in tilt)"))?;
         }
         Ok(())
     }

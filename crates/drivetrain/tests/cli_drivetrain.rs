@@ -124,6 +124,18 @@ fn negative_stiffness_is_refused() {
 }
 
 #[test]
+fn floating_planet_bearing_is_refused() {
+    // a zero tilt entry about the axis the helix does not hold diverged at
+    // step 0 (10⁹ m); zero in the axial and spin entries is allowed
+    let text = default_text().replacen(
+        "stiffness = [4.0e9, 4.0e9, 1.0e9, 5.0e8, 5.0e8, 0.0]",
+        "stiffness = [4.0e9, 4.0e9, 1.0e9, 5.0e8, 0.0, 0.0]",
+        1,
+    );
+    refused("tilt", &text, &[], "planet_bearing.stiffness[4] = 0 is outside");
+}
+
+#[test]
 fn assembly_condition_is_refused() {
     let text = default_text().replace("planets = 3 ", "planets = 4 ");
     refused("assembly", &text, &[], "assembly condition");

@@ -598,8 +598,17 @@ fn mutate(old: &toml::Value, choice: usize) -> toml::Value {
     }
 }
 
+/// The property tests' case count: `PROPTEST_CASES` when set (a longer
+/// search, e.g. 200 before a release), else `default` (CI).
+fn cases_or(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 8, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases_or(8), failure_persistence: None, ..ProptestConfig::default() })]
     /// A description that passes the validation pass is simulated (0.02 s,
     /// reduced model); one that does not is refused by it: never accepted
     /// by `config` and refused later.

@@ -204,6 +204,12 @@ impl StageConfig {
             ));
         }
         within(&format!("{key}.z_m"), self.z_m, -MAX_LENGTH_M, MAX_LENGTH_M)?;
+        count(
+            &format!("{key}.face_slices"),
+            self.face_slices.into(),
+            1,
+            gear_mesh::slices::MAX_FACE_SLICES as u64,
+        )?;
         if let Some(a) = self.centre_distance_mm {
             positive(&format!("{key}.centre_distance_mm"), a, 1e5)?;
         }

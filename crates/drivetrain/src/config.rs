@@ -219,10 +219,26 @@ pub struct StageConfig {
     /// about +z from +x; parallel).
     #[serde(default)]
     pub placement_deg: f64,
+    /// Springs along the face width of every mesh of the stage
+    /// (docs/theory/gear-mesh.md §14): 1 (default) is one spring at
+    /// mid-face, as in the paper; N ≥ 2 adds the tilting stiffness
+    /// `k b²/12` of the distributed contact, gives each slice a force
+    /// channel and the mesh its face load factor `K_Hβ`, and lets a
+    /// one-sided contact open slice by slice. At most 64.
+    #[serde(default = "one_slice", skip_serializing_if = "is_one_slice")]
+    pub face_slices: u32,
 }
 
 fn default_pressure_angle() -> f64 {
     20.0
+}
+
+fn one_slice() -> u32 {
+    1
+}
+
+fn is_one_slice(n: &u32) -> bool {
+    *n == 1
 }
 
 /// Isotropic material.

@@ -397,6 +397,26 @@ pub struct SimResult {
     pub separation_events: Vec<(String, usize)>,
     /// The modal truncation of the run (reduced runs with a cut-off).
     pub truncation: Option<TruncationReport>,
+    /// Per sliced mesh its face load factor (empty without slicing).
+    pub face_load: Vec<FaceLoadReport>,
+}
+
+/// The load distribution over the face of a sliced mesh
+/// (docs/theory/gear-mesh.md §14).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaceLoadReport {
+    /// The mesh's total force channel.
+    pub channel: String,
+    /// Slices along the face.
+    pub slices: usize,
+    /// Face width (m).
+    pub face_width_m: f64,
+    /// `K_Hβ` (–) of the time-mean slice forces after the transient: the
+    /// largest line load at the slices' Gauss points over the mean; `None`
+    /// when the mean force is not compressive.
+    pub face_load_factor: Option<f64>,
+    /// The largest `K_Hβ` (–) of any output sample after the transient.
+    pub max_face_load_factor: Option<f64>,
 }
 
 /// What a run's modal truncation kept.
@@ -454,7 +474,23 @@ impl SimResult {
 /// (sparse (index, weight) pairs), optionally scaled by a mesh stiffness.
 struct Output {
     w: Vec<(usize, f64)>,
+    /// The mesh term whose force this is (`α_iᵀ u · w_i k_m(t)`, through
+    /// the contact law).
     mesh: Option<usize>,
+    /// A mesh's total force: the sum of these channels (its slices, which
+    /// come before it).
+    sum: Vec<usize>,
+}
+
+impl Output {
+    /// A channel read off the state by the row `w`.
+    fn plain(w: Vec<(usize, f64)>) -> Self {
+        Output {
+            w,
+            mesh: None,
+            sum: Vec::new(),
+        }
+    }
 }
 
 fn turbine(c: &ModelConfig, rpm: f64) -> Turbine {
@@ -564,13 +600,9 @@ fn simulate_in(
     warnings.extend(system.contact_warning());
     let separation_events = match o.tooth_contact {
         ToothContact::Linear => Vec::new(),
-        _ => dt
-            .mesh_info
-            .iter()
-            .map(|m| format!("mesh.{}.force", m.name))
-            .zip(system.separation_events())
-            .collect(),
+        _ => separation_counts(dt, &model.mesh_terms, &system.separation_events()),
     };
+    let face_load = face_load_reports(dt, &names, &rec.channels, &rec.times, o.skip_s);
     let (mut names, mut channels) = (names, rec.channels);
     add_radial_forces(dt, &mut names, &mut channels);
     let dt_out = o.dt_s * o.output_every as f64;
@@ -602,7 +634,80 @@ fn simulate_in(
         openfast,
         separation_events,
         truncation,
+        face_load,
     })
+}
+
+/// Per mesh force channel its separation events: a mesh's own, or for a
+/// sliced mesh each slice's and their sum on the mesh's total.
+fn separation_counts(
+    dt: &Drivetrain,
+    terms: &[crate::model::MeshTerm],
+    events: &[usize],
+) -> Vec<(String, usize)> {
+    let mut out = Vec::new();
+    for (m, info) in dt.mesh_info.iter().enumerate() {
+        let mine: Vec<(usize, usize)> = terms
+            .iter()
+            .zip(events)
+            .filter(|(t, _)| t.mesh == m)
+            .map(|(t, &n)| (t.slice, n))
+            .collect();
+        if mine.len() > 1 {
+            for &(i, n) in &mine {
+                out.push((format!("mesh.{}.slice{}.force", info.name, i + 1), n));
+            }
+        }
+        let total = mine.iter().map(|p| p.1).sum();
+        out.push((format!("mesh.{}.force", info.name), total));
+    }
+    out
+}
+
+/// The face load factor of every sliced mesh (docs/theory/gear-mesh.md
+/// §14), from its slice channels at the output `times` (s) from `skip_s`
+/// on (all samples when the run is shorter): `K_Hβ` of the time-mean
+/// slice forces and the largest `K_Hβ` of any output sample.
+fn face_load_reports(
+    dt: &Drivetrain,
+    names: &[String],
+    channels: &[Vec<f64>],
+    times: &[f64],
+    skip_s: f64,
+) -> Vec<FaceLoadReport> {
+    let from = times.iter().position(|t| *t >= skip_s).unwrap_or(0);
+    let len = times.len();
+    let mut out = Vec::new();
+    for info in dt.mesh_info.iter().filter(|i| i.slices.len() > 1) {
+        let cols: Vec<&Vec<f64>> = (1..=info.slices.len())
+            .filter_map(|i| {
+                let n = format!("mesh.{}.slice{i}.force", info.name);
+                names.iter().position(|x| *x == n).map(|c| &channels[c])
+            })
+            .collect();
+        if cols.len() != info.slices.len() || from >= len {
+            continue;
+        }
+        let mean: Vec<f64> = cols
+            .iter()
+            .map(|c| c[from..].iter().sum::<f64>() / (len - from) as f64)
+            .collect();
+        let at_mean = gear_mesh::face_load_factor(&info.slices, &mean);
+        let peak = (from..len)
+            .filter_map(|k| {
+                let f: Vec<f64> = cols.iter().map(|c| c[k]).collect();
+                gear_mesh::face_load_factor(&info.slices, &f)
+            })
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+        out.push(FaceLoadReport {
+            channel: format!("mesh.{}.force", info.name),
+            slices: info.slices.len(),
+            face_width_m: info.face_width_m,
+            face_load_factor: at_mean,
+            max_face_load_factor: peak,
+        });
+    }
+    out
 }
 
 /// Channel of the rotor's θz relative to OpenFAST's rotor (OpenFAST runs).
@@ -686,6 +791,8 @@ struct Setup<'a> {
     angle: RotorAngle,
     /// The loads of an OpenFAST run in model coordinates.
     drive: Option<DriveLoads>,
+    /// The model's mesh terms (face slices; one per mesh without slicing).
+    terms: Vec<crate::model::MeshTerm>,
 }
 
 impl<'a> Setup<'a> {
@@ -719,6 +826,7 @@ impl<'a> Setup<'a> {
             rayleigh,
             angle: RotorAngle::Steady(2.0 * std::f64::consts::PI * o.rpm / 60.0),
             drive: None,
+            terms: model.mesh_terms.clone(),
         };
         match &o.openfast {
             None => {
@@ -741,12 +849,15 @@ impl<'a> Setup<'a> {
         Ok(s)
     }
 
-    /// Per mesh its contact law of the run (`None`: linear).
+    /// Per mesh term its contact law of the run (`None`: linear), from the
+    /// term's share of the mean mesh stiffness.
     fn contact_laws(&self) -> Vec<Option<newmark::ContactLaw>> {
-        self.dt
-            .mesh_info
+        self.terms
             .iter()
-            .map(|m| self.o.tooth_contact.law(m.mean_k))
+            .map(|t| {
+                let k = self.dt.mesh_info[t.mesh].mean_k;
+                self.o.tooth_contact.law(t.weight * k)
+            })
             .collect()
     }
 
@@ -761,13 +872,19 @@ impl<'a> Setup<'a> {
         }
     }
 
-    /// The low-rank terms' stiffness `k_m(t) − k̄_m` (zero without TVMS).
+    /// The low-rank terms' stiffness `w_i (k_m(t) − k̄_m)` (zero without
+    /// TVMS; `w_i = 1` without slicing).
     fn stiffness_fn(&self) -> TimeFn {
         let mut cache = self.mesh_k();
+        let terms = self.terms.clone();
         Box::new(move |t, k: &mut [f64]| {
             if cache.tvms {
-                for (i, ki) in k.iter_mut().enumerate() {
-                    *ki = cache.k(t, i) - cache.mean[i];
+                for (ki, term) in k.iter_mut().zip(&terms) {
+                    let m = term.mesh;
+                    *ki = cache.k(t, m) - cache.mean[m];
+                    if term.weight != 1.0 {
+                        *ki *= term.weight;
+                    }
                 }
             }
         })
@@ -844,6 +961,43 @@ impl<'a> Setup<'a> {
     }
 }
 
+/// The force channels of the meshes: `mesh.<name>.force` per mesh, and
+/// for a sliced mesh first `mesh.<name>.slice<i>.force` per slice
+/// (1 = the upwind end, lowest axial offset) with the total after them.
+fn mesh_channels(
+    dt: &Drivetrain,
+    model: &LinearModel,
+    names: &mut Vec<String>,
+    outs: &mut Vec<Output>,
+) {
+    for (m, info) in dt.mesh_info.iter().enumerate() {
+        let terms: Vec<usize> = (0..model.mesh_terms.len())
+            .filter(|&t| model.mesh_terms[t].mesh == m)
+            .collect();
+        let term_output = |t: usize| Output {
+            w: model.mesh_alpha[t].clone(),
+            mesh: Some(t),
+            sum: Vec::new(),
+        };
+        if let [t] = terms[..] {
+            names.push(format!("mesh.{}.force", info.name));
+            outs.push(term_output(t));
+            continue;
+        }
+        let first = outs.len();
+        for (i, &t) in terms.iter().enumerate() {
+            names.push(format!("mesh.{}.slice{}.force", info.name, i + 1));
+            outs.push(term_output(t));
+        }
+        names.push(format!("mesh.{}.force", info.name));
+        outs.push(Output {
+            w: Vec::new(),
+            mesh: None,
+            sum: (first..outs.len()).collect(),
+        });
+    }
+}
+
 /// Channel names and their output rows in model coordinates: the six DOFs
 /// of every gear node, then every mesh force (`α_mᵀ u · k_m(t)`), every
 /// bearing force, and for an OpenFAST run the rotor's and generator's θz
@@ -859,20 +1013,11 @@ fn output_channels(
         for (d, dn) in DOF_NAMES.iter().enumerate() {
             if let Some(i) = model.coordinate(nn.node, d) {
                 names.push(format!("{}.{dn}", nn.name));
-                outs.push(Output {
-                    w: vec![(i, 1.0)],
-                    mesh: None,
-                });
+                outs.push(Output::plain(vec![(i, 1.0)]));
             }
         }
     }
-    for (m, info) in dt.mesh_info.iter().enumerate() {
-        names.push(format!("mesh.{}.force", info.name));
-        outs.push(Output {
-            w: model.mesh_alpha[m].clone(),
-            mesh: Some(m),
-        });
-    }
+    mesh_channels(dt, model, &mut names, &mut outs);
     for b in &dt.bearings {
         for (r, axis) in ["x", "y", "z"].iter().enumerate() {
             // F = K (u(node) − u(other)): weights of both nodes' coordinates
@@ -886,16 +1031,13 @@ fn output_channels(
                 }
             }
             names.push(format!("bearing.{}.force_{axis}", b.name));
-            outs.push(Output { w, mesh: None });
+            outs.push(Output::plain(w));
         }
     }
     if let Some(l) = drive {
         for (name, i) in [(ROTOR_CHANNEL, l.rotor), (GENERATOR_CHANNEL, l.generator)] {
             names.push(name.into());
-            outs.push(Output {
-                w: vec![(i, 1.0)],
-                mesh: None,
-            });
+            outs.push(Output::plain(vec![(i, 1.0)]));
         }
     }
     (names, outs)
@@ -1235,8 +1377,10 @@ struct Recorder {
     row_mat: Option<Mat<f64>>,
     ybuf: Vec<f64>,
     cache: MeshKCache,
-    /// Per mesh its contact law (none: linear).
+    /// Per mesh term its contact law (none: linear).
     laws: Vec<Option<newmark::ContactLaw>>,
+    /// The mesh terms (mesh and share of each).
+    terms: Vec<crate::model::MeshTerm>,
     channels: Vec<Vec<f64>>,
     times: Vec<f64>,
 }
@@ -1264,6 +1408,7 @@ impl Recorder {
             ybuf: vec![0.0; rows.len()],
             cache: s.mesh_k(),
             laws: s.contact_laws(),
+            terms: s.terms.clone(),
             outs,
             rows,
             row_mat,
@@ -1294,12 +1439,23 @@ impl Recorder {
         }
         for (ci, out) in self.outs.iter().enumerate() {
             let mut y = self.ybuf[ci];
-            if let Some(m) = out.mesh {
-                let k = self.cache.k(t, m);
-                y = match self.laws.get(m).copied().flatten() {
+            if let Some(term) = out.mesh {
+                let tm = &self.terms[term];
+                let mut k = self.cache.k(t, tm.mesh);
+                if tm.weight != 1.0 {
+                    k *= tm.weight;
+                }
+                y = match self.laws.get(term).copied().flatten() {
                     Some(law) => law.force(k, y),
                     None => y * k,
                 };
+            }
+            if !out.sum.is_empty() {
+                y = out
+                    .sum
+                    .iter()
+                    .filter_map(|&c| self.channels[c].last())
+                    .sum();
             }
             self.channels[ci].push(y);
         }
@@ -1529,6 +1685,79 @@ mod tests {
                 "{}: {err} of {scale} (tol {tol})",
                 a.names[k]
             );
+        }
+    }
+
+    /// Sliced meshes (docs/theory/gear-mesh.md §14) on li2019: the reduced
+    /// stiffness gains exactly `k̄ b²/12 γγᵀ` per mesh (the gear DOFs are
+    /// kept coordinates, so the mesh terms enter the reduced matrix
+    /// linearly), a mesh's total force channel is the sum of its slices',
+    /// and every sliced mesh reports its face load factor.
+    #[test]
+    fn sliced_meshes_add_the_tilting_stiffness_and_sum_to_the_mesh_force() {
+        let mut c = crate::config::LoadedConfig::builtin().unwrap();
+        let one = Drivetrain::build(&c).unwrap().reduced_model().unwrap();
+        for st in &mut c.model.stages {
+            st.face_slices = 5;
+        }
+        let dt = Drivetrain::build(&c).unwrap();
+        let five = dt.reduced_model().unwrap();
+        assert_eq!(five.mesh_alpha.len(), 5 * dt.mesh_info.len());
+        let n = one.n();
+        let mut want = vec![0.0; n * n];
+        for info in &dt.mesh_info {
+            let g = info.element.tilt_vector();
+            let nodes = fe_core::Element::nodes(&info.element);
+            let entries: Vec<(usize, f64)> = (0..12)
+                .filter(|&k| g[k] != 0.0)
+                .filter_map(|k| five.coordinate(nodes[k / 6], k % 6).map(|i| (i, g[k])))
+                .collect();
+            let kt = info.mean_k * info.face_width_m.powi(2) / 12.0;
+            for &(i, a) in &entries {
+                for &(j, b) in &entries {
+                    want[i + n * j] += kt * a * b;
+                }
+            }
+        }
+        let (k1, k5) = (one.k.to_dense(), five.k.to_dense());
+        let scale = k1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let tilt = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // the tilting terms are far above the rounding of the reduction
+        // (ε·scale·n ≈ 1e-11 of scale), so the check can fail
+        assert!(tilt > 1e-6 * scale, "{tilt} of {scale}");
+        for (k, ((a, b), w)) in k1.iter().zip(&k5).zip(&want).enumerate() {
+            assert!(
+                (b - a - w).abs() <= 1e-10 * scale,
+                "K[{}, {}]: {} vs {w}",
+                k % n,
+                k / n,
+                b - a
+            );
+        }
+        let mut o = SimOptions::from_config(&c.model, ExcitationSet::parse("tvms").unwrap());
+        o.duration_s = 0.02;
+        o.skip_s = 0.005;
+        let r = simulate(&dt, &five, &o, &mut |_| {}).unwrap();
+        for info in &dt.mesh_info {
+            let col = |name: &str| &r.channels[r.names.iter().position(|x| x == name).unwrap()];
+            let total = col(&format!("mesh.{}.force", info.name));
+            for (k, t) in total.iter().enumerate() {
+                let sum: f64 = (1..=5)
+                    .map(|i| col(&format!("mesh.{}.slice{i}.force", info.name))[k])
+                    .sum();
+                assert!(
+                    (t - sum).abs() <= 1e-12 * t.abs(),
+                    "{}: {t} vs {sum}",
+                    info.name
+                );
+            }
+            let f = r
+                .face_load
+                .iter()
+                .find(|f| f.channel == format!("mesh.{}.force", info.name))
+                .unwrap();
+            let k = f.face_load_factor.unwrap();
+            assert!(k >= 1.0 && f.max_face_load_factor.unwrap() >= k, "{f:?}");
         }
     }
 

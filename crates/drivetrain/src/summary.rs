@@ -149,6 +149,11 @@ pub fn simulation_json(
         if let Some((_, n)) = r.separation_events.iter().find(|(name, _)| *name == c.name) {
             v["separation_events"] = (*n).into();
         }
+        if let Some(f) = r.face_load.iter().find(|f| f.channel == c.name) {
+            v["face_slices"] = f.slices.into();
+            v["face_load_factor"] = f.face_load_factor.into();
+            v["max_face_load_factor"] = f.max_face_load_factor.into();
+        }
         channels.insert(c.name.clone(), v);
     }
     let mut doc = json!({

@@ -132,7 +132,12 @@ fn floating_planet_bearing_is_refused() {
         "stiffness = [4.0e9, 4.0e9, 1.0e9, 5.0e8, 0.0, 0.0]",
         1,
     );
-    refused("tilt", &text, &[], "planet_bearing.stiffness[4] = 0 is outside");
+    refused(
+        "tilt",
+        &text,
+        &[],
+        "planet_bearing.stiffness[4] = 0 is outside",
+    );
 }
 
 #[test]

@@ -21,6 +21,7 @@
 //! * [`signal`]: amplitude spectra, spectral lines and channel summaries;
 //!   [`order`]: order spectra by computed-order tracking (resampling at
 //!   uniform shaft-angle increments);
+//! * [`quadrature`]: Gauss–Legendre rules of any order;
 //! * [`vec3`]: cross, dot and norm of `[f64; 3]`; [`rng`]: the portable
 //!   SplitMix64 generator;
 //! * `interop` (features `nalgebra`, `sprs`): zero- or single-copy
@@ -55,6 +56,7 @@ pub mod order;
 pub mod output;
 #[cfg(feature = "plot")]
 pub mod plot;
+pub mod quadrature;
 pub mod rng;
 pub mod signal;
 pub mod sparse;

@@ -22,6 +22,9 @@
 //! * [`element`]: [`MeshElement`], `K = k(τ) α αᵀ`, implementing
 //!   [`fe_core::Element`] (time-varying), with optional mesh damping, static
 //!   transmission error and tooth separation;
+//! * [`slices`]: [`SlicedMesh`], a mesh as `N` springs along the face width
+//!   (Gauss–Legendre offsets and shares: unchanged total stiffness, tilting
+//!   stiffness `k b²/12`) and the face load factor `K_Hβ` of its slice forces;
 //! * [`stage`]: planetary (any member held, any planet angles, profile
 //!   shifts or operating centre distance) and parallel stage builders that
 //!   create the mesh elements with consistent hands, flanks, phasing and
@@ -34,9 +37,8 @@
 //!   the stage builders);
 //!
 //! ## Non-goals
-//! Tooth-contact analysis (loaded TE, micro-geometry), load distribution
-//! across the face (the mesh is one spring at mid-face: no independent
-//! tilting stiffness), gyroscopic effects, the travelling ring contact of
+//! Tooth-contact analysis (loaded TE, micro-geometry, the elastic coupling
+//! of neighbouring face slices), gyroscopic effects, the travelling ring contact of
 //! orbiting planets (frozen carrier angle, as in the paper), bearings and
 //! shafts (other crates).
 //!
@@ -85,6 +87,7 @@ pub mod iso;
 pub mod kinematics;
 pub mod paper;
 pub mod phasing;
+pub mod slices;
 pub mod stage;
 pub mod stiffness;
 pub mod train;
@@ -98,6 +101,7 @@ pub use geometry::{GearKind, GearPair, GearParams, Hand, ModuleBasis, PairGeomet
 pub use iso::{IsoOptions, IsoStiffness, iso_stiffness};
 pub use kinematics::{GearTrain, Member, ParallelStage, PlanetarySpeeds, PlanetaryStage};
 pub use phasing::{Driver, MeshPhase, PlanetaryPhasing, pitch_point_progress};
+pub use slices::{FaceSlice, SlicedMesh, face_load_factor, face_slices};
 pub use stage::{
     GearSpec, ParallelMember, ParallelMesh, ParallelParams, PlanetaryMeshes, PlanetaryNodes,
     PlanetaryParams, RingModel, Rotation, StagePair, StiffnessChoice, ToothForm,

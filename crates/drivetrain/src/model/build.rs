@@ -232,7 +232,7 @@ impl Build<'_> {
                             MeshPair::WheelPinion,
                             [format!("{}.wheel", sc.name), format!("{}.pinion", sc.name)],
                         )],
-                    );
+                    )?;
                     m
                 }
             };
@@ -247,15 +247,22 @@ impl Build<'_> {
         stage: &str,
         m: &StageMeshes,
         names: &[(String, MeshPair, [String; 2])],
-    ) {
+    ) -> Res<()> {
         let stage = self
             .c
             .stages
             .iter()
             .position(|s| s.name == stage)
             .unwrap_or_default();
+        let sc = &self.c.stages[stage];
         for (e, (name, pair, gears)) in m.elements().iter().zip(names) {
             let model = e.stiffness_model();
+            let face_width_m = face_width_m(sc, *pair);
+            let slices = gear_mesh::face_slices(sc.face_slices as usize, face_width_m, name)
+                .map_err(|source| DrivetrainError::Gear {
+                    context: format!("stages.{}.face_slices", sc.name),
+                    source,
+                })?;
             self.mesh_info.push(MeshInfo {
                 name: self.reg.display(name),
                 stage,
@@ -264,8 +271,11 @@ impl Build<'_> {
                 element: e.clone(),
                 mean_k: model.mean(),
                 min_max_k: model.min_max(),
+                face_width_m,
+                slices,
             });
         }
+        Ok(())
     }
 
     /// Sun, planet and ring nodes of a planetary stage, their masses and
@@ -354,7 +364,7 @@ impl Build<'_> {
                 [format!("{st}.planet{k}"), format!("{st}.ring")],
             )
         }));
-        self.mesh_info(st, &m, &names);
+        self.mesh_info(st, &m, &names)?;
         Ok(m)
     }
 
@@ -938,6 +948,18 @@ fn section_at(
     } else {
         BeamSection::circle(ro, poisson)
     }
+}
+
+/// The common face width (m) of the two gears of a mesh of stage `sc`: the
+/// narrower one's.
+fn face_width_m(sc: &StageConfig, pair: MeshPair) -> f64 {
+    let (a, b) = match pair {
+        MeshPair::SunPlanet => (&sc.sun, &sc.planet),
+        MeshPair::PlanetRing => (&sc.planet, &sc.ring),
+        MeshPair::WheelPinion => (&sc.wheel, &sc.pinion),
+    };
+    let w = |g: &Option<crate::config::GearConfig>| g.as_ref().map_or(f64::NAN, |g| g.width_mm);
+    1e-3 * w(a).min(w(b))
 }
 
 #[cfg(test)]

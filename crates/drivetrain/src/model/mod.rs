@@ -47,8 +47,8 @@ use cms::mpc::ConstrainedComponent;
 use cms::{CbOptions, CraigBampton, Part, ReducedSystem, ReductionJob};
 use fe_core::mesh::Mesh;
 use fe_core::{CscMatrix, DofMap, Element, Substructure};
-use gear_mesh::MeshElement;
 use gear_mesh::train::TrainMeshes;
+use gear_mesh::{MeshElement, SlicedMesh};
 
 use crate::config::ModelConfig;
 use crate::error::DrivetrainError;
@@ -117,6 +117,22 @@ pub struct MeshInfo {
     pub mean_k: f64,
     /// Minimum and maximum of k(τ) (N/m).
     pub min_max_k: (f64, f64),
+    /// Common face width of the two gears (m).
+    pub face_width_m: f64,
+    /// The mesh's springs along the face (the stage's `face_slices`; one at
+    /// mid-face by default), docs/theory/gear-mesh.md §14.
+    pub slices: Vec<gear_mesh::FaceSlice>,
+}
+
+/// One rank-one mesh term of a model: a face slice of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshTerm {
+    /// Index of the mesh ([`Drivetrain::mesh_info`]).
+    pub mesh: usize,
+    /// Index of the slice within the mesh (0 without slicing).
+    pub slice: usize,
+    /// The slice's share `w_i` of the mesh stiffness (–; 1 without slicing).
+    pub weight: f64,
 }
 
 /// The members of a stage that a mesh joins, gear 1 (the one named first
@@ -289,8 +305,14 @@ pub struct LinearModel {
     /// `Tᵀ (M R)` of the full model's, exact also for clamped components
     /// (docs/theory/craig-bampton.md §7).
     pub mass_influence: Vec<Vec<f64>>,
-    /// Mesh directions α_m as (model coordinate, weight) pairs.
+    /// Mesh directions as (model coordinate, weight) pairs, one per mesh
+    /// term: per mesh its face slices in order (α_i = α + s_i γ,
+    /// docs/theory/gear-mesh.md §14), so one term per mesh (its mid-face α)
+    /// without slicing. [`LinearModel::mesh_terms`] says which mesh and
+    /// share each belongs to.
     pub mesh_alpha: Vec<Vec<(usize, f64)>>,
+    /// Per entry of [`LinearModel::mesh_alpha`] its mesh and stiffness share.
+    pub mesh_terms: Vec<MeshTerm>,
     /// Seconds spent building (reductions included).
     pub build_seconds: f64,
     /// What the reduction cache did (hits, stored entries, entries
@@ -540,17 +562,18 @@ impl Drivetrain {
         self.named.iter().find(|n| n.name == name).map(|n| n.node)
     }
 
-    /// Mean-stiffness mesh elements (for K̄).
-    fn mean_meshes(&self) -> Res<Vec<MeshElement>> {
+    /// Mean-stiffness mesh elements (for K̄), each cut into its face slices.
+    fn mean_meshes(&self) -> Res<Vec<SlicedMesh>> {
         let mut out = Vec::new();
-        for e in self.meshes.elements() {
+        for (e, info) in self.meshes.elements().zip(&self.mesh_info) {
             let m = MeshElement::new(
                 e.id(),
                 [e.nodes()[0], e.nodes()[1]],
                 e.layout(),
                 e.stiffness_model().to_mean(),
             )
-            .map_err(|e| DrivetrainError::Model(format!("mesh: {e}")))?;
+            .and_then(|m| SlicedMesh::new(m, info.slices.len(), info.face_width_m))
+            .map_err(|e| DrivetrainError::Model(format!("mesh {}: {e}", info.name)))?;
             out.push(m);
         }
         Ok(out)
@@ -673,12 +696,23 @@ impl Drivetrain {
         r
     }
 
-    fn mesh_alpha(&self, coord: &dyn Fn(usize) -> Option<usize>) -> Vec<Vec<(usize, f64)>> {
-        self.meshes
-            .elements()
-            .map(|e| {
-                let a = e.alpha();
-                let nodes = e.nodes();
+    /// Every mesh term's direction in model coordinates (`coord` maps a
+    /// DOF `6·node + d` to its coordinate) and which mesh and share it is:
+    /// per mesh its mid-face α, or α_i = α + s_i γ per face slice.
+    fn mesh_alpha(
+        &self,
+        coord: &dyn Fn(usize) -> Option<usize>,
+    ) -> (Vec<Vec<(usize, f64)>>, Vec<MeshTerm>) {
+        let mut alphas = Vec::new();
+        let mut terms = Vec::new();
+        for (m, (e, info)) in self.meshes.elements().zip(&self.mesh_info).enumerate() {
+            let nodes = e.nodes();
+            for (slice, s) in info.slices.iter().enumerate() {
+                let a = if info.slices.len() == 1 {
+                    *e.alpha()
+                } else {
+                    e.alpha_at(s.offset_m)
+                };
                 let mut v = Vec::new();
                 for (k, &node) in nodes.iter().enumerate().take(2) {
                     for d in 0..6 {
@@ -690,9 +724,15 @@ impl Drivetrain {
                         }
                     }
                 }
-                v
-            })
-            .collect()
+                alphas.push(v);
+                terms.push(MeshTerm {
+                    mesh: m,
+                    slice,
+                    weight: s.weight,
+                });
+            }
+        }
+        (alphas, terms)
     }
 
     /// The full FE model (no reduction).
@@ -715,7 +755,7 @@ impl Drivetrain {
                 }
             }
         }
-        let mesh_alpha = self.mesh_alpha(&|g| sys.physical(g));
+        let (mesh_alpha, mesh_terms) = self.mesh_alpha(&|g| sys.physical(g));
         let recovery = Recovery {
             level2: None,
             system: sys.clone(),
@@ -736,6 +776,7 @@ impl Drivetrain {
             rigid,
             mass_influence,
             mesh_alpha,
+            mesh_terms,
             build_seconds: t0.elapsed().as_secs_f64(),
             cache: cache::CacheReport::default(),
         })
@@ -824,7 +865,7 @@ impl Drivetrain {
             None => None,
             Some(c) => Some(restrict(&c, &boundary, sys.n(), n)?),
         };
-        let mesh_alpha = self.mesh_alpha(&|g| index.get(&g).copied());
+        let (mesh_alpha, mesh_terms) = self.mesh_alpha(&|g| index.get(&g).copied());
         let recovery = Recovery {
             level2: Some(cb.clone()),
             system: sys.clone(),
@@ -845,6 +886,7 @@ impl Drivetrain {
             rigid,
             mass_influence,
             mesh_alpha,
+            mesh_terms,
             build_seconds: t0.elapsed().as_secs_f64(),
             cache: report,
         })

@@ -305,12 +305,50 @@ pub fn table4_sentence(v: &Values, tables: &toml::Table) -> String {
     }
     ratios.sort_by(f64::total_cmp);
     let med = ratios[ratios.len() / 2];
-    format!(
+    let mut s = format!(
         "Not checked, and it differs: y (the prescribed heave plus the relative motion) is within 1 % of the paper's 0.3 m for {y_ok} of {y_n} members; the other {} entries are ours/paper {:.1e} (median), from {:.1e} to {:.1e}: our heave couples far less into the other directions than the paper's.",
         ratios.len(),
         med,
         ratios[0],
         ratios[ratios.len() - 1]
+    );
+    s.push_str(&heave_as_gravity(&c, &ratios));
+    s
+}
+
+/// The finding of issue 14 (item 4) on Table 4: the paper's heave
+/// amplitudes look like the response to a vertical load of about 1 g, not
+/// to the 0.3 m, 0.1 Hz motion's acceleration `a = (2πf)² A`. `ratios`
+/// (ours/paper, sorted) scaled by `g/a`: their median and how many fall
+/// within a factor 2 of the paper.
+fn heave_as_gravity(c: &Ctx<'_>, ratios: &[f64]) -> String {
+    let heave = c.table("platform_motions");
+    let get = |k: &str| {
+        heave
+            .get("heave")
+            .and_then(|h| h.get(k))
+            .and_then(|x| x.as_float())
+    };
+    let (Some(amp), Some(f)) = (get("amplitude_m"), get("frequency_hz")) else {
+        return String::new();
+    };
+    let a = (std::f64::consts::TAU * f).powi(2) * amp;
+    let g_over_a = 9.80665 / a;
+    let scaled: Vec<f64> = ratios.iter().map(|r| r * g_over_a).collect();
+    let within = scaled.iter().filter(|r| (0.5..=2.0).contains(*r)).count();
+    let med = scaled[scaled.len() / 2];
+    let verdict = if (0.5..=2.0).contains(&med) && 2 * within > scaled.len() {
+        "the paper's Table 4 is consistent with a vertical load of about 1 g".to_string()
+    } else {
+        format!(
+            "a load of 1 g does not reproduce it either; the median ratio implies a vertical acceleration of {:.2} m/s² ({:.2} g)",
+            a / ratios[ratios.len() / 2],
+            a / ratios[ratios.len() / 2] / 9.80665
+        )
+    };
+    format!(
+        " Scaled by g/a = {g_over_a:.1} (a = (2π f)² A = {a:.3} m/s² for the paper's {amp} m at {f} Hz), the ratios have the median {med:.2} and {within} of {} lie within a factor 2 of the paper: {verdict}. Gravity is off in these runs, as in the paper (`[excitations.gravity]` adds it).",
+        scaled.len()
     )
 }
 
@@ -587,7 +625,7 @@ fn table5_section(c: &Ctx, s: &mut String) {
         ));
     }
     s.push_str(&format!(
-        "\n{} Tuned values behind these numbers: the mean wind (14 m/s) was chosen because it gives the paper's ranking (pitch and surge then act through the rising part of the power curve), so the four rank checks confirm that choice rather than predict it; the turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; a vertical base acceleration hardly couples into gear torsion in this model, while the paper reports 1.4e-5 rad under heave without saying how.\n\n",
+        "\n{} Tuned values behind these numbers: the mean wind (14 m/s) was chosen because it gives the paper's ranking (pitch and surge then act through the rising part of the power curve), so the four rank checks confirm that choice rather than predict it; the turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H = 5.3e-3 m/s, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), 1.5e-6 rad against the paper's 1.4e-5 rad, which the paper does not explain (a vertical load of about 1 g, not the 0.118 m/s² of 0.3 m at 0.1 Hz, would match its Table 4).\n\n",
         table5_sentence(c.v, c.tables)
     ));
 }

@@ -766,7 +766,8 @@ impl ReductionConfig {
 }
 
 impl ExcitationsConfig {
-    /// Turbulence spectrum and ranges; platform amplitudes and frequencies.
+    /// Turbulence spectrum and ranges; platform amplitudes and frequencies;
+    /// gravity in (0, 100] m/s².
     pub fn validate(&self) -> Check {
         let tu = &self.turbulence;
         if !["dryden", "von-karman", "kaimal"].contains(&tu.spectrum.as_str()) {
@@ -801,6 +802,10 @@ impl ExcitationsConfig {
             ("heave_hz", p.heave_hz),
         ] {
             positive(&k(n), v, 10.0)?;
+        }
+        if let Some(g) = &self.gravity {
+            // up to 10 g: a shock load case, not a planet's gravity
+            positive("excitations.gravity.g_m_s2", g.g_m_s2, 100.0)?;
         }
         Ok(())
     }

@@ -702,6 +702,32 @@ pub struct ExcitationsConfig {
     pub turbulence: TurbulenceConfig,
     /// Platform motions.
     pub platform: PlatformConfig,
+    /// Gravity as a static load and, under platform rotation, a base load
+    /// (`[excitations.gravity]`, docs/theory/platform.md §3); absent: no
+    /// gravity, as in the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<GravityConfig>,
+}
+
+/// Gravity (`[excitations.gravity]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GravityConfig {
+    /// Gravitational acceleration (m/s²), default 9.80665.
+    #[serde(default = "standard_gravity")]
+    pub g_m_s2: f64,
+    /// Include the static weight (default `true`); `false` keeps only its
+    /// change of direction under platform rotation.
+    #[serde(default = "yes")]
+    pub include_static: bool,
+}
+
+fn standard_gravity() -> f64 {
+    9.80665
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Simulation defaults.

@@ -555,12 +555,17 @@ pub fn aero_torque(c: &ModelConfig, o: &SimOptions) -> Res<(AeroTorque, f64)> {
     } else {
         base.with_constant_wind(v0).map_err(werr)?
     };
-    if e.pitch || e.surge {
-        let mut only = *e;
-        only.heave = false;
-        let rw = RelativeWind::new(platform_motion(c, &only), c.turbine.hub_height_m)
+    if e.pitch || e.surge || e.heave {
+        // the hub's downwind velocity (pitch, surge) and its height in the
+        // sheared wind (heave), docs/theory/platform.md §2
+        let rw = RelativeWind::new(platform_motion(c, e), c.turbine.hub_height_m)
             .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?;
-        a = a.with_disturbance(FnWind(move |t| rw.disturbance(t).unwrap_or(f64::NAN)));
+        let alpha = c.turbine.wind_shear_exponent;
+        a = a.with_disturbance(FnWind(move |t| {
+            let dv = rw.disturbance(t);
+            let shear = rw.shear_disturbance(t, v0, alpha);
+            dv.and_then(|d| shear.map(|s| d + s)).unwrap_or(f64::NAN)
+        }));
     }
     Ok((a.with_shear(e.ws).with_shadow(e.ts), mean))
 }
@@ -793,6 +798,8 @@ struct Setup<'a> {
     drive: Option<DriveLoads>,
     /// The model's mesh terms (face slices; one per mesh without slicing).
     terms: Vec<crate::model::MeshTerm>,
+    /// Gravity (`[excitations.gravity]`), if any.
+    gravity: Option<platform::Gravity>,
 }
 
 impl<'a> Setup<'a> {
@@ -827,6 +834,10 @@ impl<'a> Setup<'a> {
             angle: RotorAngle::Steady(2.0 * std::f64::consts::PI * o.rpm / 60.0),
             drive: None,
             terms: model.mesh_terms.clone(),
+            gravity: c.excitations.gravity.map(|g| platform::Gravity {
+                g_m_s2: g.g_m_s2,
+                include_static: g.include_static,
+            }),
         };
         match &o.openfast {
             None => {
@@ -892,15 +903,24 @@ impl<'a> Setup<'a> {
 
     /// The static load the run starts from, in model coordinates: the mean
     /// aerodynamic torque on the rotor, or an OpenFAST run's loads at t = 0.
+    /// With gravity's static weight, the weight at the platform's rest
+    /// attitude `−g M r_y` is added.
     fn initial_load(&self, n: usize) -> Vec<f64> {
-        match (&self.o.openfast, &self.drive) {
+        let mut f = match (&self.o.openfast, &self.drive) {
             (Some(d), Some(l)) => crate::openfast::initial_load(d, l, n),
             _ => {
                 let mut f = vec![0.0; n];
                 f[self.rotor] = self.t0;
                 f
             }
+        };
+        if let Some(g) = self.gravity.filter(|g| g.include_static) {
+            let vertical = platform::PlatformDof::Heave.model_index();
+            for (fi, m) in f.iter_mut().zip(&self.mr[vertical]) {
+                *fi -= g.g_m_s2 * m;
+            }
         }
+        f
     }
 
     /// The platform moves in this run (harmonic motions or a series).
@@ -908,10 +928,15 @@ impl<'a> Setup<'a> {
         !(self.motion.harmonics.is_empty() && self.motion.series.is_none())
     }
 
+    /// The run has a base load: platform motion or gravity.
+    fn base_loads(&self) -> bool {
+        self.platform_moves() || self.gravity.is_some()
+    }
+
     /// Every fixed spatial direction of the run's load in model coordinates
     /// (length `n`): the rotor torque's (or an OpenFAST run's load
     /// directions and turning-frame inertia), and the platform motions' mass
-    /// influence when the platform moves.
+    /// influence when the platform moves or gravity is on.
     fn load_vectors(&self, n: usize) -> Vec<Vec<f64>> {
         let dense = |w: &[(usize, f64)]| dense_vector(w, n);
         let mut out = match &self.drive {
@@ -922,7 +947,7 @@ impl<'a> Setup<'a> {
             }
             None => vec![dense(&[(self.rotor, 1.0)])],
         };
-        if self.platform_moves() {
+        if self.base_loads() {
             out.extend(self.mr.iter().cloned());
         }
         out
@@ -952,9 +977,10 @@ impl<'a> Setup<'a> {
                 )?);
             }
         }
-        if self.platform_moves() {
+        if self.base_loads() {
             let base = BaseExcitation::from_mass_influence(mr, self.motion.clone())
-                .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?;
+                .map_err(|e| DrivetrainError::Config(format!("platform: {e}")))?
+                .with_gravity(self.gravity);
             sum = sum.with(base);
         }
         Ok(newmark::excitation_load(sum))
@@ -1759,6 +1785,76 @@ mod tests {
             let k = f.face_load_factor.unwrap();
             assert!(k >= 1.0 && f.max_face_load_factor.unwrap() >= k, "{f:?}");
         }
+    }
+
+    /// Gravity (`[excitations.gravity]`) on li2019 without platform motion:
+    /// the run starts in the static equilibrium under torque and weight and
+    /// stays there (the dynamic load holds the same weight), so every
+    /// channel's time history is the gravity-free one shifted by the static
+    /// response to `−g M r_y`.
+    #[test]
+    fn gravity_is_a_static_load_the_run_starts_in_equilibrium_with() {
+        let mut c = crate::config::LoadedConfig::builtin().unwrap();
+        let dt0 = Drivetrain::build(&c).unwrap();
+        let model = dt0.reduced_model().unwrap();
+        let mut o = SimOptions::from_config(&c.model, ExcitationSet::parse("tvms").unwrap());
+        o.duration_s = 0.02;
+        o.skip_s = 0.0;
+        // the sparse form in model coordinates: its start is a direct
+        // static solve, so superposition holds to the solver's rounding
+        let free = simulate_in(&dt0, &model, &o, false, &mut |_| {}).unwrap();
+        c.model.excitations.gravity = Some(crate::config::GravityConfig {
+            g_m_s2: 9.80665,
+            include_static: true,
+        });
+        let dt = Drivetrain::build(&c).unwrap();
+        let heavy = simulate_in(&dt, &model, &o, false, &mut |_| {}).unwrap();
+        assert_eq!(free.names, heavy.names);
+        // the static response to the weight alone, in model coordinates
+        let vertical = platform::PlatformDof::Heave.model_index();
+        let w: Vec<f64> = model.mass_influence[vertical]
+            .iter()
+            .map(|m| -9.80665 * m)
+            .collect();
+        let u = fe_core::linalg::static_solve(&model.k, &w).unwrap();
+        let mut shifted = 0;
+        for nn in dt.named.iter().filter(|n| n.gear) {
+            for (d, dn) in DOF_NAMES.iter().enumerate() {
+                let Some(i) = model.coordinate(nn.node, d) else {
+                    continue;
+                };
+                let name = format!("{}.{dn}", nn.name);
+                let k = free.names.iter().position(|x| *x == name).unwrap();
+                let (a, b) = (&free.channels[k], &heavy.channels[k]);
+                let scale = a.iter().chain(b).fold(u[i].abs(), |m, x| m.max(x.abs()));
+                // t = 0: both runs start from static solves with K̄, so the
+                // shift is the weight's static response up to rounding
+                assert!(
+                    (b[0] - a[0] - u[i]).abs() <= 1e-9 * scale,
+                    "{name}: {} − {} vs {}",
+                    b[0],
+                    a[0],
+                    u[i]
+                );
+                for (x, y) in a.iter().zip(b) {
+                    // later the weight's deflection follows k(t), which
+                    // varies by a few % about k̄ (measured up to 1.0e-3 of
+                    // the scale, gear1.theta_y); a weight missing from the
+                    // dynamic load would swing by the whole shift (≥ 0.1 of
+                    // the scale on the counted channels)
+                    assert!(
+                        (y - x - u[i]).abs() <= 1e-2 * scale,
+                        "{name}: {y} − {x} vs {}",
+                        u[i]
+                    );
+                }
+                if u[i].abs() > 0.1 * scale {
+                    shifted += 1;
+                }
+            }
+        }
+        // the weight moves the gears vertically: the check is not vacuous
+        assert!(shifted >= 5, "{shifted} channels shifted");
     }
 
     /// Modal truncation with static correction (li2019, diagonal modal

@@ -449,8 +449,8 @@ fn excitations_json_has_amplitudes_and_ranking() {
             .unwrap(),
     );
     let amp = |k: &str| v["amplitudes_rad"][k].as_f64().unwrap();
-    // every source moves gear 4 (heave only a little: it hardly couples
-    // into torsion), and no amplitude is NaN or infinite
+    // every source moves gear 4 (heave only a little: through the hub's
+    // height in the sheared wind), and no amplitude is NaN or infinite
     for k in ["tvms", "wt", "ws", "ts", "pitch", "surge", "heave", "all"] {
         let a = amp(k);
         assert!(a > 0.0 && a.is_finite(), "{k}: {a}");

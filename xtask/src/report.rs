@@ -561,7 +561,7 @@ fn frequencies_section(c: &Ctx, s: &mut String) {
 fn table2_section(c: &Ctx, factors: &[(String, f64)], s: &mut String) {
     let prop = c.arr("table2_natural_frequencies_hz", "proposed");
     let ansys = c.arr("table2_natural_frequencies_hz", "ansys");
-    s.push_str("## Table 2: natural frequencies (Hz)\n\n| mode | paper, proposed (calibration target) | paper, ANSYS | paper: ANSYS vs proposed | flexdrive (reduced) | error vs proposed |\n|---|---|---|---|---|---|\n");
+    s.push_str("## Table 2: natural frequencies (Hz)\n\nTorsional boundary of every li2019 table here: the generator spring (`generator.boundary = \"spring\"`), the paper's choice as its Table 2 shows (no 0 Hz rigid mode, no rotor mode); the rotor is massless. A fixed-speed induction generator has no synchronizing stiffness: `boundary = \"slip\"` (counter-torque and slip damper) with the rotor's inertia is the physical alternative, offered but not used for these comparisons.\n\n| mode | paper, proposed (calibration target) | paper, ANSYS | paper: ANSYS vs proposed | flexdrive (reduced) | error vs proposed |\n|---|---|---|---|---|---|\n");
     for i in 0..prop.len().min(ansys.len()) {
         let o = c.get("drivetrain-paper-1p5mw", &format!("fn{}_hz", i + 1));
         s.push_str(&format!(
@@ -625,10 +625,64 @@ fn table5_section(c: &Ctx, s: &mut String) {
         ));
     }
     s.push_str(&format!(
-        "\n{} Tuned values behind these numbers: the mean wind (14 m/s) was chosen because it gives the paper's ranking (pitch and surge then act through the rising part of the power curve), so the four rank checks confirm that choice rather than predict it; the turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H = 5.3e-3 m/s, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), 1.5e-6 rad against the paper's 1.4e-5 rad, which the paper does not explain (a vertical load of about 1 g, not the 0.118 m/s² of 0.3 m at 0.1 Hz, would match its Table 4).\n\n",
+        "\n{} Tuned values behind these numbers: the mean wind (14 m/s) was chosen because it gives the paper's ranking (pitch and surge then act through the rising part of the power curve), so the four rank checks confirm that choice rather than predict it; the turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H = 5.3e-3 m/s, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), 1.5e-6 rad against the paper's 1.4e-5 rad, which the paper does not explain (the Table 4 section tests the hypothesis of a 1 g vertical load).\n\n",
         table5_sentence(c.v, c.tables)
     ));
+    sensitivity_table(c, s);
 }
+
+/// Table 5's sensitivity to the mean wind and to the torque model (issue
+/// 14, item 2), from the studies case's `sens_<gain>_<v>_<src>`.
+fn sensitivity_table(c: &Ctx, s: &mut String) {
+    let winds = [13.0, 14.0, 15.0, 16.0];
+    let gains = [
+        ("eq17", "Eq. 17 (2T₀/V) for shear and shadow"),
+        (
+            "curve-slope",
+            "the power curve's slope for every disturbance",
+        ),
+    ];
+    if c.studies("sens_eq17_14_ts").is_none() {
+        return;
+    }
+    s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad). Turbulence and the platform's relative wind always act through the power curve at the instantaneous wind; the gain decides how shear and shadow act. The default is Eq. 17 at 14 m/s.\n\n| torque gain | mean wind (m/s) |");
+    for src in PAPER_ORDER_NAMES {
+        s.push_str(&format!(" {src} |"));
+    }
+    s.push_str(" paper's order |\n|---|---|");
+    for _ in PAPER_ORDER_NAMES {
+        s.push_str("---|");
+    }
+    s.push_str("---|\n");
+    let (mut rows, mut yes) = (0, 0);
+    for (g, what) in gains {
+        for v in winds {
+            s.push_str(&format!("| {g}: {what} | {v} |"));
+            for src in PAPER_ORDER_NAMES {
+                let a = c.studies(&format!("sens_{g}_{v}_{src}"));
+                s.push_str(&format!(
+                    " {} |",
+                    a.map_or("-".into(), |a| format!("{:.3}", a * 1e5))
+                ));
+            }
+            let same = c.studies(&format!("sens_{g}_{v}_paper_order"));
+            rows += 1;
+            yes += usize::from(same.is_some_and(|x| x > 0.5));
+            s.push_str(&format!(
+                " {} |\n",
+                match same {
+                    Some(x) if x > 0.5 => "yes",
+                    Some(_) => "no",
+                    None => "-",
+                }
+            ));
+        }
+    }
+    s.push_str(&format!("\nThe paper's order appears in {yes} of {rows} rows: where it appears only at some mean winds and gains, it follows from the assumed mean wind and torque model rather than being predicted by the model.\n\n"));
+}
+
+/// The sources in the paper's Table 5 order.
+const PAPER_ORDER_NAMES: [&str; 7] = ["ts", "pitch", "surge", "wt", "tvms", "ws", "heave"];
 
 fn spectra_section(c: &Ctx, plots: &Path, s: &mut String) {
     s.push_str("## Figs. 12–17: spectral findings of gear 4 θz\n\n| finding (paper) | flexdrive |\n|---|---|\n");

@@ -706,12 +706,24 @@ impl GeneratorConfig {
                 MAX_STIFFNESS,
             )?;
         }
+        let least = if self.boundary == TorsionBoundary::Slip {
+            // a slip generator with no slope holds nothing
+            f64::MIN_POSITIVE
+        } else {
+            0.0
+        };
         within(
             "generator.torsional_damping_n_m_s_per_rad",
             self.torsional_damping_n_m_s_per_rad,
-            0.0,
+            least,
             MAX_STIFFNESS,
         )
+        .map_err(|m| match self.boundary {
+            TorsionBoundary::Slip => format!(
+                "{m} (the slip generator's damper is the slope of its torque-speed curve, T_r / (s_r Ω_s))"
+            ),
+            _ => m,
+        })
     }
 }
 

@@ -80,6 +80,28 @@ pub struct TurbineConfig {
     pub rated_power_w: f64,
     /// Mean free wind speed of simulations (m/s).
     pub mean_wind_m_s: f64,
+    /// Gain of the shear and shadow wind disturbances (docs/theory/wind-loads.md
+    /// §7): `eq17` (default, the paper's Eq. 17, `2T₀/V`) or `curve-slope`
+    /// (the power curve's local slope `dT₀/dv`, the gain that turbulence and
+    /// the platform's relative wind act through: one torque model for every
+    /// wind disturbance).
+    #[serde(default, skip_serializing_if = "is_eq17")]
+    pub disturbance_gain: DisturbanceGainConfig,
+}
+
+/// Gain of the shear and shadow wind disturbances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DisturbanceGainConfig {
+    /// The paper's Eq. 17: `2T₀/V_h`.
+    #[default]
+    Eq17,
+    /// The steady torque curve's slope `dT₀/dv` at the hub wind.
+    CurveSlope,
+}
+
+fn is_eq17(g: &DisturbanceGainConfig) -> bool {
+    *g == DisturbanceGainConfig::Eq17
 }
 
 /// Helix hand of the first gear of a stage (sun or wheel); the others follow.
@@ -598,7 +620,16 @@ pub enum TorsionBoundary {
     /// The generator node's rotation held (an ideal speed controller).
     Locked,
     /// No torsional support: applied torques only (a rigid-body mode at 0 Hz).
+    /// A time run holds the rotor's mean torque by the generator's constant
+    /// counter-torque.
     Free,
+    /// A fixed-speed induction generator: the slip-torque characteristic
+    /// `T = T_r + c (Ω − Ω_s)` about the operating point, i.e. the constant
+    /// counter-torque `T_r` of the rotor's mean torque and a torsional
+    /// damper `c = torsional_damping_n_m_s_per_rad` (the slope of the
+    /// torque–speed curve, `T_r / (s_r Ω_s)` for rated slip `s_r`) to
+    /// ground; no synchronizing stiffness (docs/theory/drivetrain.md §13).
+    Slip,
 }
 
 /// Generator.
@@ -614,7 +645,8 @@ pub struct GeneratorConfig {
     pub boundary: TorsionBoundary,
     /// Torsional stiffness to ground (N·m/rad), for `boundary = "spring"`.
     pub torsional_stiffness_n_m_per_rad: f64,
-    /// Torsional damping to ground (N·m·s/rad).
+    /// Torsional damping to ground (N·m·s/rad); for `boundary = "slip"`
+    /// the slope of the slip-torque characteristic (> 0).
     pub torsional_damping_n_m_s_per_rad: f64,
 }
 

@@ -567,7 +567,11 @@ pub fn aero_torque(c: &ModelConfig, o: &SimOptions) -> Res<(AeroTorque, f64)> {
             dv.and_then(|d| shear.map(|s| d + s)).unwrap_or(f64::NAN)
         }));
     }
-    Ok((a.with_shear(e.ws).with_shadow(e.ts), mean))
+    let gain = match c.turbine.disturbance_gain {
+        crate::config::DisturbanceGainConfig::Eq17 => wind_loads::DisturbanceGain::Eq17,
+        crate::config::DisturbanceGainConfig::CurveSlope => wind_loads::DisturbanceGain::CurveSlope,
+    };
+    Ok((a.with_shear(e.ws).with_shadow(e.ts).with_gain(gain), mean))
 }
 
 /// Run a simulation of `model` (built from `dt`). `progress(fraction)` is
@@ -800,6 +804,9 @@ struct Setup<'a> {
     terms: Vec<crate::model::MeshTerm>,
     /// Gravity (`[excitations.gravity]`), if any.
     gravity: Option<platform::Gravity>,
+    /// A free or slip generator's constant counter-torque (model
+    /// coordinate of its θz, N·m), which holds the rotor's mean torque.
+    counter: Option<(usize, f64)>,
 }
 
 impl<'a> Setup<'a> {
@@ -838,12 +845,14 @@ impl<'a> Setup<'a> {
                 g_m_s2: g.g_m_s2,
                 include_static: g.include_static,
             }),
+            counter: None,
         };
         match &o.openfast {
             None => {
                 let (torque, t0) = aero_torque(c, o)?;
                 s.torque = Some(torque);
                 s.t0 = t0;
+                s.counter = counter_torque(dt, model, t0)?;
             }
             Some(d) => {
                 let l = crate::openfast::drive_loads(dt, model, d)?;
@@ -911,6 +920,9 @@ impl<'a> Setup<'a> {
             _ => {
                 let mut f = vec![0.0; n];
                 f[self.rotor] = self.t0;
+                if let Some((g, t)) = self.counter {
+                    f[g] += t;
+                }
                 f
             }
         };
@@ -945,7 +957,11 @@ impl<'a> Setup<'a> {
                 v.push(dense(&l.frame));
                 v
             }
-            None => vec![dense(&[(self.rotor, 1.0)])],
+            None => {
+                let mut v = vec![dense(&[(self.rotor, 1.0)])];
+                v.extend(self.counter.map(|(g, _)| dense(&[(g, 1.0)])));
+                v
+            }
         };
         if self.base_loads() {
             out.extend(self.mr.iter().cloned());
@@ -975,6 +991,9 @@ impl<'a> Setup<'a> {
                     self.constant_torque,
                     self.o.duration_s,
                 )?);
+                if let Some((g, t)) = self.counter {
+                    sum = sum.with(ConstantLoad(project(&[(g, t)])));
+                }
             }
         }
         if self.base_loads() {
@@ -984,6 +1003,46 @@ impl<'a> Setup<'a> {
             sum = sum.with(base);
         }
         Ok(newmark::excitation_load(sum))
+    }
+}
+
+/// The counter-torque (model coordinate of the generator's θz, N·m) of a
+/// free or slip generator that balances the rotor's mean torque `t0`
+/// (N·m) over the rigid rotation of the train: `t0 + T_g ν = 0` with `ν`
+/// the generator shaft's signed speed per rotor revolution. `None` for a
+/// spring or locked generator, which hold the torque themselves.
+fn counter_torque(dt: &Drivetrain, model: &LinearModel, t0: f64) -> Res<Option<(usize, f64)>> {
+    use crate::config::TorsionBoundary;
+    if !matches!(
+        dt.config.generator.boundary,
+        TorsionBoundary::Free | TorsionBoundary::Slip
+    ) {
+        return Ok(None);
+    }
+    let g = model.coordinate(dt.generator_node, 5).ok_or_else(|| {
+        DrivetrainError::Model("the generator node's θz is not a model coordinate".into())
+    })?;
+    let nu = dt.gearbox.train.body_speed[dt.gearbox.generator_shaft];
+    Ok(Some((g, -t0 / nu)))
+}
+
+/// A load constant in time (integrator coordinates, N and N·m).
+struct ConstantLoad(Vec<f64>);
+
+impl fe_core::Excitation for ConstantLoad {
+    fn add_load(
+        &self,
+        _ctx: &fe_core::ExcitationContext<'_>,
+        load: &mut [f64],
+    ) -> fe_core::Result<()> {
+        for (l, f) in load.iter_mut().zip(&self.0) {
+            *l += f;
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &str {
+        "generator counter-torque"
     }
 }
 
@@ -1222,13 +1281,16 @@ fn modal_system(
         (DampingConfig::Modal { ratio }, None) => ModalDamping::Uniform(*ratio),
         _ => ModalDamping::None,
     };
+    let damping = without_rigid_drag(damping, &modes)?;
     let terms = mesh_terms(model)?;
     let project = |w: &[(usize, f64)]| newmark::project(&modes, w);
     let f0 = project(&nonzero_entries(&s.initial_load(model.n())));
+    // a rigid-body mode (free or slip generator) carries no static load:
+    // the generator's counter-torque balances the rotor's
     let q0: Vec<f64> = f0
         .iter()
         .zip(&modes.lambda)
-        .map(|(f, &l)| if l > 0.0 { f / l } else { 0.0 })
+        .map(|(f, &l)| if l > RIGID_LAMBDA { f / l } else { 0.0 })
         .collect();
     let rows = outs
         .iter()
@@ -1258,6 +1320,38 @@ fn modal_system(
         )?,
     };
     Ok(((sys, q0, rows), truncation))
+}
+
+/// Eigenvalues (rad²/s²) at or below this are rigid-body modes: below
+/// (2π · 0.01 Hz)², far under any elastic drive-train mode and far above
+/// the rounding of a rigid mode's eigenvalue (≈ ε λ_max ≈ 1e-5).
+const RIGID_LAMBDA: f64 = 3.95e-3;
+
+/// The structural damping of the modes, with no drag on a rigid-body mode:
+/// Rayleigh's mass-proportional part gives a rigid rotation the damping
+/// `a`, a drag to ground that no structure has (for a free or slip
+/// generator the rigid rotation's damping is the generator's own), so with
+/// rigid modes present Rayleigh becomes per-mode ratios with those modes
+/// at 0; otherwise `damping` is returned unchanged.
+fn without_rigid_drag(damping: ModalDamping, modes: &newmark::Modes) -> Res<ModalDamping> {
+    if !matches!(damping, ModalDamping::Rayleigh(_))
+        || modes.lambda.iter().all(|&l| l > RIGID_LAMBDA)
+    {
+        return Ok(damping);
+    }
+    let c = newmark::modal_damping(modes, &damping).map_err(DrivetrainError::Simulation)?;
+    let ratios = c
+        .iter()
+        .zip(&modes.lambda)
+        .map(|(c, &l)| {
+            if l > RIGID_LAMBDA {
+                c / (2.0 * l.sqrt())
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Ok(ModalDamping::Ratios(ratios))
 }
 
 /// The modes a run integrates: all, or with [`SimOptions::modal_cutoff`]
@@ -1365,6 +1459,14 @@ pub(crate) fn nonzero_entries(v: &[f64]) -> Vec<(usize, f64)> {
 /// damping, sparse rank-one mesh terms), starting from the static
 /// deflection under the initial load. Cost: one sparse factorization.
 fn sparse_system(s: &mut Setup<'_>, model: &LinearModel, outs: &[Output]) -> Res<Built> {
+    if s.counter.is_some() {
+        return Err(DrivetrainError::Config(
+            "generator.boundary = \"free\" or \"slip\" leaves a rigid rotation, which the \
+             sparse (physical-coordinate) form cannot start from a static solve; run the reduced \
+             model (its modal form drops the rigid mode from the static start)"
+                .into(),
+        ));
+    }
     let mut cmat = match s.rayleigh {
         Some(ray) => ray
             .sparse(&model.m, &model.k)
@@ -1855,6 +1957,54 @@ mod tests {
         }
         // the weight moves the gears vertically: the check is not vacuous
         assert!(shifted >= 5, "{shifted} channels shifted");
+    }
+
+    /// A slip generator (li2019 with `boundary = "slip"`): the train has a
+    /// rigid rotation, the generator's counter-torque balances the rotor's
+    /// mean torque so that a run under a constant torque neither drifts nor
+    /// loads the meshes differently from the spring boundary, and the
+    /// sparse form refuses the rigid start with a clear message.
+    #[test]
+    fn slip_generator_holds_the_mean_torque_without_a_spring() {
+        let mut c = crate::config::LoadedConfig::builtin().unwrap();
+        let spring_dt = Drivetrain::build(&c).unwrap();
+        let spring_model = spring_dt.reduced_model().unwrap();
+        c.model.generator.boundary = crate::config::TorsionBoundary::Slip;
+        c.model.generator.torsional_damping_n_m_s_per_rad = 4768.0;
+        let dt = Drivetrain::build(&c).unwrap();
+        let model = dt.reduced_model().unwrap();
+        let modes = newmark::dense_modes(&dense(&model.m), &dense(&model.k), None).unwrap();
+        assert!(modes.lambda[0].abs() <= RIGID_LAMBDA, "{}", modes.lambda[0]);
+        assert!(modes.lambda[1] > 1e3, "one rigid mode: {}", modes.lambda[1]);
+        let mut o = SimOptions::from_config(&c.model, ExcitationSet::parse("tvms").unwrap());
+        o.duration_s = 0.05;
+        o.skip_s = 0.01;
+        let slip = simulate(&dt, &model, &o, &mut |_| {}).unwrap();
+        let spring = simulate(&spring_dt, &spring_model, &o, &mut |_| {}).unwrap();
+        let col = |r: &SimResult, n: &str| {
+            r.channels[r.names.iter().position(|x| x == n).unwrap()].clone()
+        };
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        for m in &dt.mesh_info {
+            let name = format!("mesh.{}.force", m.name);
+            let (a, b) = (mean(&col(&slip, &name)), mean(&col(&spring, &name)));
+            // the same mean torque through the same gears; the boundary
+            // only changes the dynamics (TVMS ripple ~1 % of the force)
+            assert!((a - b).abs() <= 1e-2 * b.abs(), "{name}: {a} vs {b}");
+        }
+        // no drift of the rigid rotation: the generator turns back and forth
+        // by the TVMS ripple only (1e-6 rad here), not by a torque imbalance
+        // (an unbalanced 1e4 N·m over 4768 N·m·s/rad would drift 0.1 rad)
+        let g = col(
+            &slip,
+            &format!("{}.theta_z", dt.node_name(dt.reference_node).unwrap()),
+        );
+        let drift = (g[g.len() - 1] - g[0]).abs();
+        assert!(drift < 1e-4, "drift {drift} rad");
+        let err = simulate_in(&dt, &model, &o, false, &mut |_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("reduced"), "{err}");
     }
 
     /// Modal truncation with static correction (li2019, diagonal modal

@@ -821,6 +821,15 @@ impl Build<'_> {
             }
             TorsionBoundary::Locked => self.fixed.push((generator, Some(Dof::Rz))),
             TorsionBoundary::Free => {}
+            TorsionBoundary::Slip => {
+                let mut cg = [0.0; 6];
+                cg[5] = g.torsional_damping_n_m_s_per_rad;
+                self.elements.push(Box::new(SpringDamper::to_ground(
+                    generator,
+                    diag6([0.0; 6], 1.0),
+                    Some(diag6(cg, 1.0)),
+                )?));
+            }
         }
         if g.inertia_kgm2 > 0.0 {
             self.elements.push(Box::new(LumpedMass::new(

@@ -46,6 +46,10 @@ struct Input {
     excitation_skip_s: f64,
     table5: String,
     peak_tolerance_rpm: f64,
+    /// Mean winds of Table 5's sensitivity study (m/s).
+    sensitivity_winds_m_s: Vec<f64>,
+    /// Simulated time of each sensitivity run (s).
+    sensitivity_duration_s: f64,
 }
 
 /// Null model of the sweep-peak check: the fraction of the speed range
@@ -168,6 +172,7 @@ pub(crate) fn run(ctx: &CaseContext) -> Result<Out, ErrorKind> {
     o.skip_s = inp.excitation_skip_s;
     let runs = excitation_runs(&dt, &red, &o)?;
     ranking_checks(&runs, ctx, &inp, &mut out)?;
+    sensitivity(&cfg, &red, &o, &inp, &mut out)?;
     let spectra: BTreeMap<String, fe_core::signal::Spectrum> = runs
         .iter()
         .map(|(src, r)| {
@@ -326,6 +331,65 @@ fn excitation_runs(
             Ok(run_source(dt, red, o, n, set)?)
         })
         .collect()
+}
+
+/// The paper's Table 5 order of the single sources.
+const PAPER_ORDER: [&str; 7] = ["ts", "pitch", "surge", "wt", "tvms", "ws", "heave"];
+
+/// Table 5's sensitivity to the mean wind and to the torque model (issue
+/// 14, item 2): for both disturbance gains (`eq17`, the paper's Eq. 17 for
+/// shear and shadow; `curve-slope`, the power curve's slope for every wind
+/// disturbance) and every mean wind of `inp`, gear 4 θz's amplitude (half
+/// the peak-to-peak, rad) of every single source, `sens_<gain>_<v>_<src>`,
+/// and whether their order is the paper's, `sens_<gain>_<v>_paper_order`
+/// (1 or 0). Reported, not checked. `red` is the model (the gain does not
+/// change it).
+fn sensitivity(
+    cfg: &LoadedConfig,
+    red: &drivetrain::model::LinearModel,
+    template: &SimOptions,
+    inp: &Input,
+    out: &mut Out,
+) -> Result<(), ErrorKind> {
+    use drivetrain::config::DisturbanceGainConfig as G;
+    use rayon::prelude::*;
+    for (gain, label) in [(G::Eq17, "eq17"), (G::CurveSlope, "curve-slope")] {
+        let mut c = cfg.clone();
+        c.model.turbine.disturbance_gain = gain;
+        let dt = Drivetrain::build(&c)?;
+        let jobs: Vec<(f64, &str)> = inp
+            .sensitivity_winds_m_s
+            .iter()
+            .flat_map(|&v| ExcitationSet::NAMES.iter().map(move |n| (v, *n)))
+            .collect();
+        let amps: Vec<(f64, &str, f64)> = jobs
+            .par_iter()
+            .map(|&(v, n)| {
+                let mut o = template.clone();
+                o.mean_wind_m_s = v;
+                o.duration_s = inp.sensitivity_duration_s;
+                let (r, _) = run_source(&dt, red, &o, n, ExcitationSet::parse(n)?)?;
+                Ok((v, n, r.gear4_theta_z_rad))
+            })
+            .collect::<Result<_, ErrorKind>>()?;
+        for &v in &inp.sensitivity_winds_m_s {
+            let mut order: Vec<(&str, f64)> = amps
+                .iter()
+                .filter(|a| a.0 == v)
+                .map(|a| (a.1, a.2))
+                .collect();
+            for (n, a) in &order {
+                out.insert(format!("sens_{label}_{v}_{n}"), *a);
+            }
+            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let same = order.iter().map(|a| a.0).eq(PAPER_ORDER.iter().copied());
+            out.insert(
+                format!("sens_{label}_{v}_paper_order"),
+                f64::from(u8::from(same)),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Table 5: rank and amplitude of every source, log ratios to the paper.

@@ -734,3 +734,152 @@ fn carrier_sets_and_clamped_modes() {
     assert!(r.frequencies_hz[0] > 1.0, "{:?}", r.frequencies_hz);
     assert_eq!(r.n_elements, els.len());
 }
+
+fn carrier_1p5mw(web_thickness: f64) -> CarrierSpec {
+    CarrierSpec {
+        plate: AnnulusSpec {
+            inner_radius: 0.18,
+            outer_radius: 0.70,
+            z: 0.0,
+            n_circ: 24,
+            n_radial: 4,
+            holes: Some(HolePattern {
+                count: 3,
+                pitch_radius: 0.47888,
+                radius: 0.10,
+                n_ring: 2,
+            }),
+        },
+        separation: 0.42,
+        web_thickness,
+        n_web: 4,
+    }
+}
+
+fn post_1p5mw(joint: generators::PostJoint) -> generators::PostSpec {
+    generators::PostSpec {
+        mid_radius: 0.48,
+        depth: 0.20,
+        half_angle: 12f64.to_radians(),
+        n_width: 2,
+        joint,
+    }
+}
+
+/// Torsional stiffness (N·m/rad) of a carrier: `BORE_A` clamped, a torque
+/// as equal tangential forces on the `BORE_B` nodes, `k = T / θ` with `θ`
+/// the mean rotation of those nodes.
+fn torsional_stiffness(mesh: &fe_core::Mesh) -> f64 {
+    let els = elements_from_mesh(mesh, BlockSelection::AllShells).unwrap();
+    let mut dofs = DofMap::new(mesh.nodes.len());
+    fe_shell::model::fix_set(&mut dofs, mesh, "BORE_A", &fe_core::Dof::ALL).unwrap();
+    dofs.renumber();
+    let a = assemble(&els, &dofs, 2).unwrap();
+    let ring: Vec<usize> = mesh.node_sets["BORE_B"]
+        .iter()
+        .map(|&id| mesh.node_index(id).unwrap())
+        .collect();
+    let torque = 1e6;
+    let mut f = vec![0.0; dofs.n_free()];
+    for &n in &ring {
+        let x = mesh.nodes[n].xyz;
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        let s = torque / (ring.len() as f64 * r2);
+        f[dofs.free(n, fe_core::Dof::Ux).unwrap()] = -s * x[1];
+        f[dofs.free(n, fe_core::Dof::Uy).unwrap()] = s * x[0];
+    }
+    let u = fe_core::linalg::static_solve(&a.k, &f).unwrap();
+    let theta = ring
+        .iter()
+        .map(|&n| {
+            let x = mesh.nodes[n].xyz;
+            let ux = u[dofs.free(n, fe_core::Dof::Ux).unwrap()];
+            let uy = u[dofs.free(n, fe_core::Dof::Uy).unwrap()];
+            (x[0] * uy - x[1] * ux) / (x[0] * x[0] + x[1] * x[1])
+        })
+        .sum::<f64>()
+        / ring.len() as f64;
+    torque / theta
+}
+
+#[test]
+fn posts_carry_torsion_better_than_radial_webs() {
+    // the 1.5 MW carrier (plates 0.07 m × 0.7949, radial webs 0.06 m ×
+    // 0.7949) with the posts of the validation case fe-shell-carrier-torsion
+    use generators::{PostJoint, WebStyle};
+    let p = ShellProps {
+        thickness: 0.055643,
+        ..Default::default()
+    };
+    let spec = carrier_1p5mw(0.047694);
+    let k_radial = torsional_stiffness(&generators::carrier(&spec, &p).unwrap());
+    let k = |joint| {
+        let m = generators::carrier_with(&spec, &WebStyle::Posts(post_1p5mw(joint)), &p).unwrap();
+        torsional_stiffness(&m)
+    };
+    let (k_line, k_rigid) = (k(PostJoint::Line), k(PostJoint::RigidFootprint));
+    // measured: k_radial 6.19e7, k_line 1.71e8 (2.76×), k_rigid 2.39e8 (3.9×)
+    // N·m/rad; the thin plates carry most of the compliance
+    assert!(k_line > 2.5 * k_radial, "{k_line} vs {k_radial}");
+    assert!(k_rigid > 3.5 * k_radial, "{k_rigid} vs {k_radial}");
+    // a rigid footprint only stiffens (measured +40 %)
+    assert!(k_rigid > 1.3 * k_line && k_rigid < 1.6 * k_line);
+    // with plates 0.3 m thick the webs govern; radial webs of the posts'
+    // volume ((r_o − r_i) t_w = 2 α r_m d) are still 2.8× softer (measured
+    // 1.16e9 / 4.19e8): the posts are short, so shear takes a good part of
+    // their compliance
+    let thick = ShellProps {
+        thickness: 0.3,
+        ..Default::default()
+    };
+    let post = post_1p5mw(PostJoint::Line);
+    let t_w = 2.0 * post.half_angle * post.mid_radius * post.depth / (0.70 - 0.18);
+    let spec = carrier_1p5mw(t_w);
+    let k_radial = torsional_stiffness(&generators::carrier(&spec, &thick).unwrap());
+    let m = generators::carrier_with(&spec, &WebStyle::Posts(post), &thick).unwrap();
+    let k_posts = torsional_stiffness(&m);
+    assert!(k_posts > 2.5 * k_radial, "{k_posts} vs {k_radial}");
+}
+
+#[test]
+fn free_post_carrier_has_six_rigid_modes() {
+    use generators::{PostJoint, PostSpec, WebStyle};
+    let p = ShellProps::default();
+    let spec = CarrierSpec {
+        plate: AnnulusSpec {
+            inner_radius: 0.1,
+            outer_radius: 0.4,
+            z: 0.0,
+            n_circ: 3,
+            n_radial: 2,
+            holes: Some(HolePattern {
+                count: 3,
+                pitch_radius: 0.25,
+                radius: 0.05,
+                n_ring: 1,
+            }),
+        },
+        separation: 0.2,
+        web_thickness: 0.02,
+        n_web: 2,
+    };
+    for joint in [PostJoint::Line, PostJoint::RigidFootprint] {
+        let post = PostSpec {
+            mid_radius: 0.25,
+            depth: 0.06,
+            half_angle: 10f64.to_radians(),
+            n_width: 1,
+            joint,
+        };
+        let mesh = generators::carrier_with(&spec, &WebStyle::Posts(post), &p).unwrap();
+        let ev = dense_free_eigenvalues(&mesh);
+        if joint == PostJoint::Line {
+            assert_eq!(zero_count(&ev), 6, "{joint:?}: {:?}", &ev[..10]);
+        } else {
+            // the rigid footprint's 10⁶ E puts the largest eigenvalue far
+            // up; count by the gap instead (measured ev[5] / ev[6] = 2e-3)
+            assert!(ev[5].abs() < 1e-2 * ev[6], "{joint:?}: {:?}", &ev[..10]);
+            assert!(ev[6] > 0.0);
+        }
+    }
+}

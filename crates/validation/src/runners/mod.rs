@@ -1,6 +1,7 @@
 //! The runners, one module per crate, and the registry.
 use crate::Runner;
 
+mod carrier_torsion;
 mod cms;
 mod drivetrain;
 mod fe_beam;
@@ -33,6 +34,7 @@ pub(crate) const ALL: &[Runner] = &[
     runner!("fe-shell/twisted-beam", fe_shell::twisted_beam),
     runner!("fe-shell/leissa-cantilever", fe_shell::leissa_cantilever),
     runner!("fe-shell/ccx", fe_shell::ccx),
+    runner!("fe-shell/carrier-torsion", carrier_torsion::run),
     runner!("gear-mesh/frequencies", gear_mesh::frequencies),
     runner!("gear-mesh/stiffness", gear_mesh::stiffness),
     runner!("gear-mesh/contact-ratios", gear_mesh::contact_ratios),

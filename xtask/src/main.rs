@@ -6,7 +6,9 @@
 //!   any failure.
 //! * `refgen [--filter S]`: rerun CalculiX (`ccx`) on every
 //!   `validation/cases/*/ccx/*.inp` and rewrite `ccx_frequencies.toml`
-//!   beside it; skips cleanly when `ccx` is not installed.
+//!   beside it; skips cleanly when `ccx` is not installed. (Frequency decks
+//!   only: the static solid decks of `fe-shell-carrier-torsion` live in its
+//!   `solid/` folder and are rerun by `validation/tools/gmsh_carrier_solid.py`.)
 //! * `check-deps`: fail when a leaf crate depends on another leaf crate, or
 //!   a crate other than xtask on `flexdrive-validation` (dev-dependencies of
 //!   tests excepted).

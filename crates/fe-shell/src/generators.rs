@@ -612,7 +612,7 @@ pub enum WebStyle {
     /// elements each (the mesh of [`carrier`]). They couple the plates in
     /// torsion only through their out-of-plane bending: such a carrier is
     /// one to two orders of magnitude too soft in torsion
-    /// (docs/theory/shells.md, "Carrier posts").
+    /// (docs/theory/shells.md §9).
     Radial,
     /// One post per gap between adjacent holes ([`PostSpec`]): a
     /// tangentially oriented wall that carries the torque in its plane.
@@ -662,8 +662,8 @@ pub enum PostJoint {
     /// The walls' end lines merge with the plates' node circles at the
     /// wall radii; nothing else. The plate under a post then bends like
     /// the rest of the plate, and the carrier comes out about 25 % too soft
-    /// in torsion against a solid post (docs/theory/shells.md, "Carrier
-    /// posts").
+    /// in torsion against a solid post (docs/theory/shells.md
+    /// §9).
     Line,
     /// As `Line`, and the plate under each post (its footprint
     /// `[mid_radius ± depth/2] × [±half_angle]`, element set `POST_FEET`)
@@ -677,8 +677,7 @@ pub enum PostJoint {
 
 /// Young's-modulus multiplier (–) that makes a post's footprint rigid
 /// ([`PostJoint::RigidFootprint`]): the torsional stiffness of the 1.5 MW
-/// carrier changes by 0.3 % from 10⁵ to 10⁶ (docs/theory/shells.md,
-/// "Carrier posts").
+/// carrier changes by 0.3 % from 10⁵ to 10⁶ (docs/theory/shells.md §9).
 pub const RIGID_FOOTPRINT_FACTOR: f64 = 1.0e6;
 
 impl PostSpec {

@@ -14,7 +14,8 @@
 //!   [`fe_core::Mesh`] into elements (averaged nodal directors, separate
 //!   directors across folds, thickness/material from `*SHELL SECTION`).
 //! * [`generators`]: rectangle, annulus with optional pin holes, cylinder
-//!   segment, full cylinder, two-plate carrier with webs, mapped surface.
+//!   segment, full cylinder, two-plate carrier with radial webs or posts,
+//!   mapped surface.
 //! * [`model`]: constraints from node sets, parallel element matrices,
 //!   assembly and modal analysis with timings.
 //! * [`ccx`]: the minimal CalculiX deck writer and `.dat` parser of the

@@ -610,8 +610,8 @@ pub enum WebStyle {
     /// axial–radial planes midway between the holes, shell normal +φ,
     /// thickness [`CarrierSpec::web_thickness`], `n_radial × n_web`
     /// elements each (the mesh of [`carrier`]). They couple the plates in
-    /// torsion only through their out-of-plane bending: such a carrier is
-    /// one to two orders of magnitude too soft in torsion
+    /// torsion only through their out-of-plane bending: the 1.5 MW model's
+    /// carrier with them is 3.5 × softer in torsion than with solid posts
     /// (docs/theory/shells.md §9).
     Radial,
     /// One post per gap between adjacent holes ([`PostSpec`]): a
@@ -630,10 +630,11 @@ pub enum WebStyle {
 /// The plates are meshed so that they have node lines where the posts meet
 /// them: each hole's O-grid sector is narrowed by `half_angle` on both
 /// sides, and the strip between two sectors, under a post, is meshed by
-/// polar patches of `n_width` elements around: inside the post's
-/// *footprint* (`r < mid_radius − depth/2`), across it, and outside it,
-/// with node circles at the footprint's radii and at `mid_radius`, where
-/// the wall's end lines merge with the plate. The radial edges of the
+/// polar patches of `n_width` elements around: from the inner radius to
+/// the post's *footprint* `[mid_radius ± depth/2] × [±half_angle]`, across
+/// the footprint, and from it to the outer radius, with node circles at
+/// the footprint's radii and at `mid_radius`, where the wall's end lines
+/// merge with the plate. The radial edges of the
 /// hole sectors share these node radii; the plates then have
 /// `max(1, round(n_radial · ℓ / (r_o − r_i)))` elements along each of the
 /// four radial segments ℓ between `r_i`, the footprint's radii,
@@ -659,8 +660,8 @@ pub struct PostSpec {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum PostJoint {
-    /// The walls' end lines merge with the plates' node circles at the
-    /// wall radii; nothing else. The plate under a post then bends like
+    /// The wall's end lines merge with the plates' node circles at
+    /// `mid_radius`; nothing else. The plate under a post then bends like
     /// the rest of the plate, and the carrier comes out about 25 % too soft
     /// in torsion against a solid post (docs/theory/shells.md
     /// §9).
@@ -706,7 +707,7 @@ impl PostSpec {
             return Err(ShellError::InvalidParameter {
                 name: "posts.half_angle",
                 value: self.half_angle,
-                reason: "a post may take at most half of the angle between two holes",
+                reason: "a post may span at most half of the angle between two holes (2 · half_angle < π / count)",
             });
         }
         let room = (holes.pitch_radius - p.inner_radius)
@@ -764,6 +765,9 @@ pub fn carrier_with(spec: &CarrierSpec, webs: &WebStyle, props: &ShellProps) -> 
     spec.plate.validate()?;
     props.validate()?;
     positive("separation", spec.separation)?;
+    if *webs == WebStyle::Radial {
+        positive("web_thickness", spec.web_thickness)?;
+    }
     count("n_web", spec.n_web)?;
     let holes = spec.plate.holes.ok_or(ShellError::InvalidParameter {
         name: "plate.holes",
@@ -771,10 +775,7 @@ pub fn carrier_with(spec: &CarrierSpec, webs: &WebStyle, props: &ShellProps) -> 
         reason: "a carrier needs pin holes (the webs sit between them)",
     })?;
     let mut m = match webs {
-        WebStyle::Radial => {
-            positive("web_thickness", spec.web_thickness)?;
-            radial_webs(spec, &holes, props)
-        }
+        WebStyle::Radial => radial_webs(spec, &holes, props),
         WebStyle::Posts(post) => {
             post.validate(spec)?;
             posts(spec, &holes, post, props)

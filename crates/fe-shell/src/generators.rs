@@ -678,8 +678,11 @@ pub enum PostJoint {
 
 /// Young's-modulus multiplier (–) that makes a post's footprint rigid
 /// ([`PostJoint::RigidFootprint`]): the torsional stiffness of the 1.5 MW
-/// carrier changes by 0.3 % from 10⁵ to 10⁶ (docs/theory/shells.md §9).
-pub const RIGID_FOOTPRINT_FACTOR: f64 = 1.0e6;
+/// carrier changes by 0.3–0.5 % from 10⁵ to 10⁶ (docs/theory/shells.md
+/// §9), while 10⁶ makes a modal analysis of it iterate five times longer
+/// (153 against 23 Lanczos restarts) for a 0.2 % change of its first 12
+/// frequencies.
+pub const RIGID_FOOTPRINT_FACTOR: f64 = 1.0e5;
 
 impl PostSpec {
     /// Check the post against the plate of `spec` (holes required).

@@ -818,7 +818,7 @@ fn posts_carry_torsion_better_than_radial_webs() {
         torsional_stiffness(&m)
     };
     let (k_line, k_rigid) = (k(PostJoint::Line), k(PostJoint::RigidFootprint));
-    // measured: k_radial 6.19e7, k_line 1.71e8 (2.76×), k_rigid 2.39e8 (3.9×)
+    // measured: k_radial 6.19e7, k_line 1.71e8 (2.76×), k_rigid 2.38e8 (3.8×)
     // N·m/rad; the thin plates carry most of the compliance
     assert!(k_line > 2.5 * k_radial, "{k_line} vs {k_radial}");
     assert!(k_rigid > 3.5 * k_radial, "{k_rigid} vs {k_radial}");
@@ -876,8 +876,8 @@ fn free_post_carrier_has_six_rigid_modes() {
         if joint == PostJoint::Line {
             assert_eq!(zero_count(&ev), 6, "{joint:?}: {:?}", &ev[..10]);
         } else {
-            // the rigid footprint's 10⁶ E puts the largest eigenvalue far
-            // up; count by the gap instead (measured ev[5] / ev[6] = 2e-3)
+            // the rigid footprint's 10⁵ E puts the largest eigenvalue far
+            // up; count by the gap instead
             assert!(ev[5].abs() < 1e-2 * ev[6], "{joint:?}: {:?}", &ev[..10]);
             assert!(ev[6] > 0.0);
         }

@@ -850,9 +850,10 @@ fn carrier_sets(m: &mut Mesh, spec: &CarrierSpec, holes: &HolePattern) {
 
 /// Node radii (m) of the plates' radial grid lines with posts: the
 /// segments between `ri`, the footprint's inner radius `r1`, the wall's
-/// radius `rm`, the footprint's outer radius `r2` and `ro`, with `max(1, round(n_radial · length / (ro − ri)))` elements
-/// each, two grid points per element plus the last; and the grid indices
-/// of `r1` and `r2`.
+/// radius `rm`, the footprint's outer radius `r2` and `ro`, with
+/// `max(1, round(n_radial · length / (ro − ri)))` elements each, two grid
+/// points per element plus the last; and the grid indices of `r1` and
+/// `r2`.
 fn post_radii(plate: &AnnulusSpec, post: &PostSpec) -> (Vec<f64>, [usize; 2]) {
     let (ri, ro) = (plate.inner_radius, plate.outer_radius);
     let (r1, r2) = post.radii();
@@ -961,8 +962,8 @@ fn rigid_feet(m: &mut Mesh, props: &ShellProps) {
 /// One carrier plate (at `plate.z`) with node lines for the posts: the
 /// hole sectors narrowed by the posts' half angle, their radial edges on
 /// the grid `radii`, and between them the strip under each post (polar
-/// patches inside, across and outside the footprint; the footprint in
-/// `POST_FEET` when `feet`, else in `PLATES`).
+/// patches from the bore to the footprint, across it, and from it to the
+/// rim; the footprint in `POST_FEET` when `feet`, else in `PLATES`).
 fn post_plate_into(
     b: &mut Builder,
     plate: &AnnulusSpec,

@@ -34,8 +34,10 @@ writes validation/cases/fe-shell-carrier-torsion/solid/carrier_h<mm>.inp (`--run
 k = T / theta_z). The case's reference file solid_reference.toml is written from such runs
 with --write-reference SIZE1,SIZE2 (both decks are meshed and run; the finer one is the
 reference). The decks live in solid/, not ccx/, so that `cargo xtask refgen` (frequency
-decks only) leaves them alone; the committed copies are compressed with `gzip -9 -n`
-(`gunzip -k solid/carrier_h20.inp.gz`, then `ccx -i carrier_h20` in solid/ reruns one). The
+decks only) leaves them alone. Committed: the 30 mm deck, compressed with `gzip -9 -n`
+(`gunzip -k solid/carrier_h30.inp.gz`, then `ccx -i carrier_h30` in solid/ reruns it), and
+the .dat results of both meshes; the 20 mm deck (8.6 MB compressed) is remade by
+`--size 0.02`. The
 shell model it checks is the runner fe-shell/carrier-torsion (crates/validation/src/runners/
 carrier_torsion.rs).
 """

@@ -489,6 +489,7 @@ pub fn paper_report(
         plots.display()
     ));
     near_section(&c, &mut s);
+    carrier_section(&c, &mut s);
     table5_section(&c, &mut s);
     s.push_str("## Table 4: amplitudes under platform heave (absolute; m and rad)\n\n| gear | quantity | paper | flexdrive |\n|---|---|---|---|\n");
     for (g, vals) in c.table("table4_heave_amplitudes") {
@@ -602,6 +603,27 @@ fn fig7_section(c: &Ctx, plots: &Path, s: &mut String) {
         f(c.get("drivetrain-paper-1p5mw", "tvms_amplitude_reduced_over_full")),
         plots.display()
     ));
+}
+
+/// Issue 14, item 5: how much the generated carrier twists, from the cases
+/// `drivetrain-paper-1p5mw` (planet tilt) and `fe-shell-carrier-torsion`
+/// (the carrier's torsional stiffness against a CalculiX solid).
+fn carrier_section(c: &Ctx, s: &mut String) {
+    let tilt = c.get("drivetrain-paper-1p5mw", "planet_tilt_rated_mrad");
+    let posts = c.get("drivetrain-paper-1p5mw", "planet_tilt_rated_posts_mrad");
+    let k = |q: &str| c.get("fe-shell-carrier-torsion", q);
+    let (Some(tilt), Some(posts)) = (tilt, posts) else {
+        return;
+    };
+    s.push_str(&format!(
+        "## The carrier's twist\n\nUnder the mean rotor torque the planets tilt by {tilt:.2} mrad on average with the generated carrier of these tables (two plates joined by radial webs, which carry the torque only by bending out of their plane), and by {posts:.2} mrad with posts between the planets instead (0.48 m mid radius, 0.20 m deep, ±12°; the calibration is not redone for them). Real carriers twist well under 0.2 mrad; the calibrated 55.6 mm plates take most of the remaining compliance."
+    ));
+    if let (Some(kp), Some(kr)) = (k("k_posts_nm_per_rad"), k("k_radial_to_solid")) {
+        s.push_str(&format!(
+            " The shell carrier with posts has a torsional stiffness of {kp:.4e} N·m/rad, within 10 % of a CalculiX C3D10 solid of the same geometry (case `fe-shell-carrier-torsion`); the radial webs give {kr:.3} of the solid posts carrier's."
+        ));
+    }
+    s.push_str("\n\n");
 }
 
 fn table5_section(c: &Ctx, s: &mut String) {

@@ -502,6 +502,48 @@ pub struct CarrierGeometry {
     pub n_ring: usize,
     /// Elements along the web height.
     pub n_web: usize,
+    /// Posts instead of the radial webs (docs/theory/shells.md §9): walls
+    /// facing radially that carry the torque in their plane; absent: flat
+    /// radial webs of `web_thickness_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posts: Option<PostsConfig>,
+}
+
+/// Carrier posts (`carrier.generated.posts`), one between each pair of
+/// adjacent pin holes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PostsConfig {
+    /// Radius of the posts' mid-surface (m).
+    pub mid_radius_m: f64,
+    /// Radial depth of a post (m): the wall's shell thickness.
+    pub depth_m: f64,
+    /// Half the angle a post spans about the bisector of two holes (degrees).
+    pub half_angle_deg: f64,
+    /// Elements across a post's width (default 2).
+    #[serde(default = "two")]
+    pub n_width: usize,
+    /// `rigid-footprint` (default: the plate under a post is rigid, as under
+    /// a solid post; 8.7 % stiffer in torsion than a CalculiX solid of the
+    /// 1.5 MW carrier) or `line` (the wall joined along one line, 25 % too
+    /// soft).
+    #[serde(default)]
+    pub joint: PostJointConfig,
+}
+
+/// How a post is joined to the plates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PostJointConfig {
+    /// The plate under the post is rigid.
+    #[default]
+    RigidFootprint,
+    /// The wall's end lines merge with the plate; nothing else.
+    Line,
+}
+
+fn two() -> usize {
+    2
 }
 
 /// A shell section of a user mesh: the elements of an element set (an

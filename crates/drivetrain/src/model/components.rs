@@ -140,7 +140,10 @@ pub fn carrier_mesh(
     pin_circle_m: f64,
     z_m: f64,
 ) -> Res<Mesh> {
-    use fe_shell::generators::{AnnulusSpec, CarrierSpec, HolePattern, ShellProps};
+    use crate::config::PostJointConfig;
+    use fe_shell::generators::{
+        AnnulusSpec, CarrierSpec, HolePattern, PostJoint, PostSpec, ShellProps, WebStyle,
+    };
     let spec = CarrierSpec {
         plate: AnnulusSpec {
             inner_radius: g.inner_radius_m,
@@ -164,7 +167,20 @@ pub fn carrier_mesh(
         material: shell_material(material),
         material_name: "STEEL".into(),
     };
-    let mut m = fe_shell::generators::carrier(&spec, &props)
+    let webs = match &g.posts {
+        None => WebStyle::Radial,
+        Some(p) => WebStyle::Posts(PostSpec {
+            mid_radius: p.mid_radius_m,
+            depth: p.depth_m,
+            half_angle: p.half_angle_deg.to_radians(),
+            n_width: p.n_width,
+            joint: match p.joint {
+                PostJointConfig::RigidFootprint => PostJoint::RigidFootprint,
+                PostJointConfig::Line => PostJoint::Line,
+            },
+        }),
+    };
+    let mut m = fe_shell::generators::carrier_with(&spec, &webs, &props)
         .map_err(|e| DrivetrainError::Config(format!("carrier.generated: {e}")))?;
     for n in &mut m.nodes {
         n.xyz[2] += z_m - 0.5 * g.separation_m;

@@ -19,7 +19,10 @@
 //!   against the full model over every gear DOF, as the largest difference
 //!   over the largest full-model response of the same kind (translation,
 //!   rotation);
-//! * `dofs_reduced`, `dofs_full`.
+//! * `dofs_reduced`, `dofs_full`;
+//! * `planet_tilt_rated_mrad`, `planet_tilt_rated_posts_mrad`: the planets'
+//!   mean tilt under the mean rotor torque with the radial-web carrier and
+//!   with posts (reported; issue 14, item 5).
 
 use drivetrain::config::LoadedConfig;
 use drivetrain::modal::{modal, reduced_full_agreement};
@@ -68,6 +71,73 @@ fn base_static_deviation(
     Ok(dev)
 }
 
+/// Mean tilt (mrad) of the first stage's planets, `|(θx, θy)|`, in the
+/// static deflection of `red` under the mean rotor torque `t0` (N·m).
+fn planet_tilt_mrad(
+    dt: &Drivetrain,
+    red: &drivetrain::model::LinearModel,
+    t0: f64,
+) -> Result<f64, ErrorKind> {
+    let rotor = red
+        .coordinate(dt.rotor_node, 5)
+        .ok_or_else(|| ErrorKind::result("the rotor's θz is not a coordinate"))?;
+    let mut f = vec![0.0; red.n()];
+    f[rotor] = t0;
+    let u = fe_core::linalg::static_solve(&red.k, &f).map_err(drivetrain::DrivetrainError::from)?;
+    let tilts: Vec<f64> = dt
+        .named
+        .iter()
+        .filter(|n| n.gear && (n.name.starts_with("stage1.planet") || n.name.starts_with("planet")))
+        .filter_map(|n| {
+            let x = red.coordinate(n.node, 3)?;
+            let y = red.coordinate(n.node, 4)?;
+            Some(u[x].hypot(u[y]))
+        })
+        .collect();
+    if tilts.is_empty() {
+        return Err(ErrorKind::result("no planet nodes"));
+    }
+    Ok(1e3 * tilts.iter().sum::<f64>() / tilts.len() as f64)
+}
+
+/// Issue 14, item 5: the planets' mean tilt under the mean rotor torque
+/// with the calibrated radial-web carrier (`planet_tilt_rated_mrad`) and
+/// with posts instead (`planet_tilt_rated_posts_mrad`: mid radius 0.48 m,
+/// 0.20 m deep, ±12°, rigid footprints, the dimensions of case
+/// `fe-shell-carrier-torsion`; the calibration is not redone). Reported.
+fn carrier_twist(
+    cfg: &LoadedConfig,
+    dt: &Drivetrain,
+    red: &drivetrain::model::LinearModel,
+    out: &mut Quantities,
+) -> Result<(), ErrorKind> {
+    let o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms")?);
+    let (_, t0) = drivetrain::simulate::aero_torque(&dt.config, &o)?;
+    out.insert(
+        "planet_tilt_rated_mrad".into(),
+        planet_tilt_mrad(dt, red, t0)?,
+    );
+    let mut c = cfg.clone();
+    for st in &mut c.model.stages {
+        if let Some(g) = st.carrier.as_mut().and_then(|c| c.generated.as_mut()) {
+            g.posts = Some(drivetrain::config::PostsConfig {
+                mid_radius_m: 0.48,
+                depth_m: 0.20,
+                half_angle_deg: 12.0,
+                n_width: 2,
+                joint: drivetrain::config::PostJointConfig::RigidFootprint,
+            });
+        }
+    }
+    let dp = Drivetrain::build(&c)?;
+    let rp = dp.model(ModelKind::Reduced)?;
+    out.insert(
+        "planet_tilt_rated_posts_mrad".into(),
+        planet_tilt_mrad(&dp, &rp, t0)?,
+    );
+    Ok(())
+}
+
 /// Run the case of `ctx`.
 pub(crate) fn run(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
     let inp: Input = ctx.section("input")?;
@@ -91,6 +161,7 @@ pub(crate) fn run(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
     }
     out.insert("dofs_reduced".into(), red.n() as f64);
     out.insert("dofs_full".into(), full.n() as f64);
+    carrier_twist(&cfg, &dt, &red, &mut out)?;
     // TVMS spectrum (reduced)
     let mut o = SimOptions::from_config(&dt.config, ExcitationSet::parse("tvms")?);
     o.duration_s = inp.tvms_duration_s;

@@ -667,12 +667,14 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     if c.studies("sens_eq17_14_ts").is_none() {
         return;
     }
+    // the columns in the paper's order (Table 5's values, largest first)
+    let sources: Vec<&str> = table5_rows(c).iter().map(|r| r.0).collect();
     s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad). Turbulence and the platform's relative wind always act through the power curve at the instantaneous wind; the gain decides how shear and shadow act. The default is Eq. 17 at 14 m/s.\n\n| torque gain | mean wind (m/s) |");
-    for src in PAPER_ORDER_NAMES {
+    for src in &sources {
         s.push_str(&format!(" {src} |"));
     }
     s.push_str(" paper's order |\n|---|---|");
-    for _ in PAPER_ORDER_NAMES {
+    for _ in &sources {
         s.push_str("---|");
     }
     s.push_str("---|\n");
@@ -680,7 +682,7 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     for (g, what) in gains {
         for v in winds {
             s.push_str(&format!("| {g}: {what} | {v} |"));
-            for src in PAPER_ORDER_NAMES {
+            for src in &sources {
                 let a = c.studies(&format!("sens_{g}_{v}_{src}"));
                 s.push_str(&format!(
                     " {} |",
@@ -702,9 +704,6 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     }
     s.push_str(&format!("\nThe paper's order appears in {yes} of {rows} rows: where it appears only at some mean winds and gains, it follows from the assumed mean wind and torque model rather than being predicted by the model.\n\n"));
 }
-
-/// The sources in the paper's Table 5 order.
-const PAPER_ORDER_NAMES: [&str; 7] = ["ts", "pitch", "surge", "wt", "tvms", "ws", "heave"];
 
 fn spectra_section(c: &Ctx, plots: &Path, s: &mut String) {
     s.push_str("## Figs. 12–17: spectral findings of gear 4 θz\n\n| finding (paper) | flexdrive |\n|---|---|\n");

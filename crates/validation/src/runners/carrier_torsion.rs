@@ -25,13 +25,13 @@
 use std::f64::consts::PI;
 
 use cms::mpc::{ConstrainedComponent, Mpc, Rbe2};
-use fe_core::mesh::Mesh;
 use fe_shell::generators::{
     AnnulusSpec, CarrierSpec, HolePattern, PostJoint, PostSpec, ShellProps, WebStyle, carrier_with,
 };
 
 use drivetrain::fe_model::FeModel;
 
+use crate::runners::drivetrain::cms::set;
 use crate::{CaseContext, ErrorKind, Quantities};
 
 /// `[model]` of the case: the carrier of the built-in 1.5 MW model.
@@ -93,19 +93,6 @@ fn post_style(p: &Posts, refine: usize, joint: PostJoint) -> WebStyle {
         n_width: p.n_width * refine,
         joint,
     })
-}
-
-fn set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, ErrorKind> {
-    let ids = mesh
-        .node_sets
-        .get(name)
-        .ok_or_else(|| ErrorKind::result(format!("the generated mesh has no node set {name}")))?;
-    ids.iter()
-        .map(|&id| {
-            mesh.node_index(id)
-                .ok_or_else(|| ErrorKind::result(format!("node set {name}: node {id} missing")))
-        })
-        .collect()
 }
 
 /// `(k = T / θz (N·m/rad), free DOFs)` of the carrier `webs` (see the

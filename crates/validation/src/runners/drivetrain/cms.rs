@@ -29,7 +29,8 @@ use crate::{CaseContext, ErrorKind, Quantities};
 
 type Out = Result<Quantities, ErrorKind>;
 
-fn set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, ErrorKind> {
+/// The node indices of the node set `name` of a generated `mesh`.
+pub(crate) fn set(mesh: &Mesh, name: &str) -> Result<Vec<usize>, ErrorKind> {
     let ids = mesh
         .node_sets
         .get(name)

@@ -2,8 +2,8 @@
 //!
 //! * `validate [--filter S] [--report FILE]`: run every case under
 //!   `validation/cases/`, print a table (case, quantity, computed,
-//!   reference, error, tolerance, pass), write a Markdown report, exit 1 on
-//!   any failure.
+//!   reference, error, tolerance, pass), write a Markdown report and every
+//!   computed quantity as JSON beside it (`.json`), exit 1 on any failure.
 //! * `refgen [--filter S]`: rerun CalculiX (`ccx`) on every
 //!   `validation/cases/*/ccx/*.inp` and rewrite `ccx_frequencies.toml`
 //!   beside it; skips cleanly when `ccx` is not installed. (Frequency decks
@@ -225,6 +225,11 @@ fn validate(args: &[String]) -> Result<bool> {
     let md = report_text(&all_outcomes, &all_values, &plots_rel, failures, &md)?;
     fe_core::output::write_atomic(&report_path, md.as_bytes()).map_err(anyhow::Error::msg)?;
     eprintln!("report: {}", report_path.display());
+    // every computed quantity (checked or not), for scripts and notes
+    let values_path = report_path.with_extension("json");
+    let json = serde_json::to_vec_pretty(&all_values)?;
+    fe_core::output::write_atomic(&values_path, &json).map_err(anyhow::Error::msg)?;
+    eprintln!("values: {}", values_path.display());
     Ok(failures == 0)
 }
 

@@ -133,19 +133,32 @@ const TABLE5: [(&str, &str); 7] = [
 ];
 
 /// Table 5 as (source, paper value in 1e-5 rad, our amplitude in rad), in
-/// the paper's order (largest first).
+/// the paper's order (largest first): the paper's reproduction (`amp_<src>_rad`).
 fn table5_rows(c: &Ctx) -> Vec<(&'static str, f64, Option<f64>)> {
+    table5_rows_of(c, "amp")
+}
+
+/// [`table5_rows`] with our amplitude from `<key>_<src>_rad` (`amp`,
+/// `line_amp`, `default_amp`, `default_line_amp`).
+fn table5_rows_of(c: &Ctx, key: &str) -> Vec<(&'static str, f64, Option<f64>)> {
     let t5 = c.table("table5_gear4_theta_z_amplitude_1e-5_rad");
     let mut rows: Vec<(&str, f64, Option<f64>)> = TABLE5
         .iter()
         .filter_map(|(a, k)| {
             t5.get(*k)
                 .and_then(|x| x.as_float())
-                .map(|p| (*a, p, c.studies(&format!("amp_{a}_rad"))))
+                .map(|p| (*a, p, c.studies(&format!("{key}_{a}_rad"))))
         })
         .collect();
     rows.sort_by(|a, b| b.1.total_cmp(&a.1));
     rows
+}
+
+/// Our order of the sources of `rows` (largest of our amplitudes first).
+fn our_order(rows: &[(&'static str, f64, Option<f64>)]) -> Vec<&'static str> {
+    let mut ours = rows.to_vec();
+    ours.sort_by(|a, b| b.2.unwrap_or(f64::NAN).total_cmp(&a.2.unwrap_or(f64::NAN)));
+    ours.iter().map(|r| r.0).collect()
 }
 
 /// The ranking sentence of Table 5, computed: whether our order of the
@@ -158,9 +171,7 @@ pub fn table5_sentence(v: &Values, tables: &toml::Table) -> String {
         return "The excitation study did not run; no ranking to compare.".into();
     }
     let paper: Vec<&str> = rows.iter().map(|r| r.0).collect();
-    let mut ours = rows.clone();
-    ours.sort_by(|a, b| b.2.unwrap_or(f64::NAN).total_cmp(&a.2.unwrap_or(f64::NAN)));
-    let ours: Vec<&str> = ours.iter().map(|r| r.0).collect();
+    let ours = our_order(&rows);
     let mut s = if ours == paper {
         format!("Our ranking equals the paper's ({}).", paper.join(" > "))
     } else if ours[..4] == paper[..4] {
@@ -627,13 +638,54 @@ fn carrier_section(c: &Ctx, s: &mut String) {
 }
 
 fn table5_section(c: &Ctx, s: &mut String) {
-    s.push_str("## Table 5: gear 4 θz amplitude by excitation (10⁻⁵ rad)\n\nTwo measures: half the peak-to-peak after the transient (flexdrive's amplitude, used for the ranking) and the largest line of the Hann spectrum (how the paper's values are read off its spectra). Their ratio differs by source, so the comparison depends on the measure.\n\n| source | paper | flexdrive, half p-p | ratio | flexdrive, largest line (Hz) | ratio | rank (paper / ours) |\n|---|---|---|---|---|---|---|\n");
-    for (i, (src, p, o)) in table5_rows(c).iter().enumerate() {
-        let r = c.studies(&format!("rank_{src}"));
-        let line = c.studies(&format!("line_amp_{src}_rad"));
-        let line_hz = c.studies(&format!("line_hz_{src}"));
+    s.push_str("## Table 5: gear 4 θz amplitude by excitation (10⁻⁵ rad)\n\nTwo measures: half the peak-to-peak after the transient (flexdrive's amplitude) and the largest line of the Hann spectrum (how the paper's values are read off its spectra). Their ratio differs by source (a pulse train such as the tower shadow spreads over many lines), so the comparison depends on the measure; both ranks are given.\n\n");
+    let v0 = c.studies("default_mean_wind_m_s");
+    if let Some(v0) = v0 {
+        let model = c
+            .studies("default_torque_model")
+            .and_then(|i| TORQUE_MODELS.get(i as usize))
+            .map_or("(unknown)", |m| m.0);
+        s.push_str(&format!("**The built-in model as it is** (reported, not checked): torque model `{model}` (the fixed-speed rotor's power curve for every wind disturbance, `docs/theory/wind-loads.md §7`), Table 3's mean wind {v0} m/s.\n\n"));
+        table5_table(c, "default_", s);
+        s.push_str(&format!("\n{}\n\n", order_sentence(c, "default_")));
+    }
+    s.push_str("**The paper's reproduction** (checked, kind fitted-paper): torque model `paper` (the power curve for turbulence and the platform's relative wind, Eq. 17's gain 2T₀/V for shear and shadow, as the paper does) at 14 m/s. TUNED: this mean wind was chosen because it gives the paper's ranking and its pitch and surge spectra dominated by the 0.1 Hz line (Figs. 15–17), so the four rank checks confirm that choice rather than predict it. At Table 3's 15 m/s the same torque models keep the ranking (sensitivity table below), but pitch and surge act through the power curve's curvature at its peak and their largest line moves to 0.2 Hz (the built-in model's table above).\n\n");
+    table5_table(c, "", s);
+    s.push_str(&format!(
+        "\n{} {} The turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), which the paper does not explain (the Table 4 section tests the hypothesis of a 1 g vertical load).\n\n",
+        table5_sentence(c.v, c.tables),
+        order_sentence(c, "")
+    ));
+    sensitivity_table(c, s);
+}
+
+/// The torque models of the sensitivity study: (name, what it does).
+const TORQUE_MODELS: [(&str, &str); 3] = [
+    ("power-curve", "the power curve for every disturbance"),
+    ("eq17", "Eq. 17 (T₀ (v/V₀)²) for every disturbance"),
+    (
+        "paper",
+        "the power curve, Eq. 17's 2T₀/V for shear and shadow",
+    ),
+];
+
+/// One Table 5 table of the runs whose quantities start with `prefix`
+/// (`""`: the paper's reproduction, `"default_"`: the built-in model).
+fn table5_table(c: &Ctx, prefix: &str, s: &mut String) {
+    s.push_str("| source | paper | flexdrive, half p-p | ratio | flexdrive, largest line (Hz) | ratio | rank (paper / half p-p / line) |\n|---|---|---|---|---|---|---|\n");
+    let rows = table5_rows_of(c, &format!("{prefix}amp"));
+    let lines = table5_rows_of(c, &format!("{prefix}line_amp"));
+    let (by_amp, by_line) = (our_order(&rows), our_order(&lines));
+    let rank = |o: &[&str], src: &str| {
+        o.iter()
+            .position(|x| *x == src)
+            .map_or("-".into(), |i| format!("{}", i + 1))
+    };
+    for (i, (src, p, o)) in rows.iter().enumerate() {
+        let line = c.studies(&format!("{prefix}line_amp_{src}_rad"));
+        let line_hz = c.studies(&format!("{prefix}line_hz_{src}"));
         s.push_str(&format!(
-            "| {src} | {p} | {} | {} | {} | {} | {} / {} |\n",
+            "| {src} | {p} | {} | {} | {} | {} | {} / {} / {} |\n",
             o.map_or("(not run)".into(), |o| format!("{:.3}", o * 1e5)),
             o.map_or(String::new(), |o| format!("{:.3}", o * 1e5 / p)),
             line.map_or("-".into(), |l| format!(
@@ -643,33 +695,45 @@ fn table5_section(c: &Ctx, s: &mut String) {
             )),
             line.map_or(String::new(), |l| format!("{:.3}", l * 1e5 / p)),
             i + 1,
-            r.map_or("-".into(), |r| format!("{r}"))
+            rank(&by_amp, src),
+            rank(&by_line, src)
         ));
     }
-    s.push_str(&format!(
-        "\n{} Tuned values behind these numbers: the mean wind (14 m/s) was chosen because it gives the paper's ranking (pitch and surge then act through the rising part of the power curve), so the four rank checks confirm that choice rather than predict it; the turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H = 5.3e-3 m/s, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), 1.5e-6 rad against the paper's 1.4e-5 rad, which the paper does not explain (the Table 4 section tests the hypothesis of a 1 g vertical load).\n\n",
-        table5_sentence(c.v, c.tables)
-    ));
-    sensitivity_table(c, s);
+}
+
+/// The orders by both measures of the runs of `prefix` against the paper's.
+fn order_sentence(c: &Ctx, prefix: &str) -> String {
+    let rows = table5_rows_of(c, &format!("{prefix}amp"));
+    let lines = table5_rows_of(c, &format!("{prefix}line_amp"));
+    if rows.iter().chain(&lines).any(|r| r.2.is_none()) || rows.is_empty() {
+        return String::new();
+    }
+    let paper: Vec<&str> = rows.iter().map(|r| r.0).collect();
+    let say = |what: &str, o: Vec<&str>| {
+        if o == paper {
+            format!("by {what} the paper's order")
+        } else {
+            format!("by {what} {}", o.join(" > "))
+        }
+    };
+    format!(
+        "Order: {}; {} (paper {}).",
+        say("half the peak-to-peak", our_order(&rows)),
+        say("the largest line", our_order(&lines)),
+        paper.join(" > ")
+    )
 }
 
 /// Table 5's sensitivity to the mean wind and to the torque model (issue
 /// 14, item 2), from the studies case's `sens_<gain>_<v>_<src>`.
 fn sensitivity_table(c: &Ctx, s: &mut String) {
     let winds = [13.0, 14.0, 15.0, 16.0];
-    let gains = [
-        ("eq17", "Eq. 17 (2T₀/V) for shear and shadow"),
-        (
-            "curve-slope",
-            "the power curve's slope for every disturbance",
-        ),
-    ];
-    if c.studies("sens_eq17_14_ts").is_none() {
+    if c.studies("sens_paper_14_ts").is_none() {
         return;
     }
     // the columns in the paper's order (Table 5's values, largest first)
     let sources: Vec<&str> = table5_rows(c).iter().map(|r| r.0).collect();
-    s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad). Turbulence and the platform's relative wind always act through the power curve at the instantaneous wind; the gain decides how shear and shadow act. The default is Eq. 17 at 14 m/s.\n\n| torque gain | mean wind (m/s) |");
+    s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad) to the mean wind and to the torque model every wind disturbance acts through (`turbine.torque_model`). The built-in model uses `power-curve` at 15 m/s, the paper's reproduction `paper` at 14 m/s.\n\n| torque model | mean wind (m/s) |");
     for src in &sources {
         s.push_str(&format!(" {src} |"));
     }
@@ -679,7 +743,7 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     }
     s.push_str("---|\n");
     let (mut rows, mut yes) = (0, 0);
-    for (g, what) in gains {
+    for (g, what) in TORQUE_MODELS {
         for v in winds {
             s.push_str(&format!("| {g}: {what} | {v} |"));
             for src in &sources {
@@ -703,6 +767,21 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
         }
     }
     s.push_str(&format!("\nThe paper's order appears in {yes} of {rows} rows: where it appears only at some mean winds and gains, it follows from the assumed mean wind and torque model rather than being predicted by the model.\n\n"));
+    let at15: Vec<&str> = TORQUE_MODELS
+        .iter()
+        .map(|m| m.0)
+        .filter(|g| {
+            c.studies(&format!("sens_{g}_15_paper_order"))
+                .is_some_and(|x| x > 0.5)
+        })
+        .collect();
+    s.push_str(&match at15.as_slice() {
+        [] => "At Table 3's 15 m/s no torque model gives the paper's order.\n\n".to_string(),
+        m => format!(
+            "At Table 3's 15 m/s the paper's order appears with: {}.\n\n",
+            m.join(", ")
+        ),
+    });
 }
 
 fn spectra_section(c: &Ctx, plots: &Path, s: &mut String) {

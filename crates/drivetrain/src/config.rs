@@ -80,28 +80,55 @@ pub struct TurbineConfig {
     pub rated_power_w: f64,
     /// Mean free wind speed of simulations (m/s).
     pub mean_wind_m_s: f64,
-    /// Gain of the shear and shadow wind disturbances (docs/theory/wind-loads.md
-    /// §7): `eq17` (default, the paper's Eq. 17, `2T₀/V`) or `curve-slope`
-    /// (the power curve's local slope `dT₀/dv`, the gain that turbulence and
-    /// the platform's relative wind act through: one torque model for every
-    /// wind disturbance).
-    #[serde(default, skip_serializing_if = "is_eq17")]
-    pub disturbance_gain: DisturbanceGainConfig,
+    /// The torque model every wind disturbance (turbulence, the platform's
+    /// relative wind, heave through the shear profile, shear, shadow) acts
+    /// through (docs/theory/wind-loads.md §7): `power-curve` (default, the
+    /// fixed-speed rotor's quasi-steady torque `P(v)/ω`), `eq17` (the paper's
+    /// Eq. 17 for every disturbance, `T₀ (v/V₀)²` about the run's mean wind)
+    /// or `paper` (the paper's mix: the power curve, with Eq. 17's gain
+    /// `2T/V` for shear and shadow only).
+    #[serde(default)]
+    pub torque_model: TorqueModelConfig,
 }
 
-/// Gain of the shear and shadow wind disturbances.
+/// The torque model of the wind disturbances.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum DisturbanceGainConfig {
-    /// The paper's Eq. 17: `2T₀/V_h`.
+pub enum TorqueModelConfig {
+    /// The power curve for every disturbance.
     #[default]
+    PowerCurve,
+    /// Eq. 17 (`T₀ (v/V₀)²`) for every disturbance.
     Eq17,
-    /// The steady torque curve's slope `dT₀/dv` at the hub wind.
-    CurveSlope,
+    /// The paper's mix: the power curve, Eq. 17's gain for shear and shadow.
+    Paper,
 }
 
-fn is_eq17(g: &DisturbanceGainConfig) -> bool {
-    *g == DisturbanceGainConfig::Eq17
+impl TorqueModelConfig {
+    /// Every model, in the order the docs list them.
+    pub const ALL: [TorqueModelConfig; 3] = [
+        TorqueModelConfig::PowerCurve,
+        TorqueModelConfig::Eq17,
+        TorqueModelConfig::Paper,
+    ];
+
+    /// The description's name (`power-curve`, `eq17`, `paper`).
+    pub fn name(self) -> &'static str {
+        match self {
+            TorqueModelConfig::PowerCurve => "power-curve",
+            TorqueModelConfig::Eq17 => "eq17",
+            TorqueModelConfig::Paper => "paper",
+        }
+    }
+
+    /// The wind-loads model for a run at the mean wind `mean_wind_m_s` (m/s).
+    pub fn model(self, mean_wind_m_s: f64) -> wind_loads::TorqueModel {
+        match self {
+            TorqueModelConfig::PowerCurve => wind_loads::TorqueModel::PowerCurve,
+            TorqueModelConfig::Eq17 => wind_loads::TorqueModel::Eq17 { mean_wind_m_s },
+            TorqueModelConfig::Paper => wind_loads::TorqueModel::Paper,
+        }
+    }
 }
 
 /// Helix hand of the first gear of a stage (sun or wheel); the others follow.

@@ -567,11 +567,12 @@ pub fn aero_torque(c: &ModelConfig, o: &SimOptions) -> Res<(AeroTorque, f64)> {
             dv.and_then(|d| shear.map(|s| d + s)).unwrap_or(f64::NAN)
         }));
     }
-    let gain = match c.turbine.disturbance_gain {
-        crate::config::DisturbanceGainConfig::Eq17 => wind_loads::DisturbanceGain::Eq17,
-        crate::config::DisturbanceGainConfig::CurveSlope => wind_loads::DisturbanceGain::CurveSlope,
-    };
-    Ok((a.with_shear(e.ws).with_shadow(e.ts).with_gain(gain), mean))
+    let a = a
+        .with_shear(e.ws)
+        .with_shadow(e.ts)
+        .with_model(c.turbine.torque_model.model(v0))
+        .map_err(werr)?;
+    Ok((a, mean))
 }
 
 /// Run a simulation of `model` (built from `dt`). `progress(fraction)` is
@@ -2012,13 +2013,23 @@ mod tests {
     /// (the rotor torque is a correction direction), a cut-off above every
     /// mode changes nothing, and a cut-off of 6 × the highest mesh
     /// frequency keeps the gear DOFs' amplitudes close.
+    ///
+    /// The loads are pinned (the paper's torque models at 14 m/s: shadow
+    /// and pitch as large as the mesh excitation), because the truncation
+    /// error depends on the load mix: with the description's power-curve
+    /// model at 15 m/s the wind loads are 50 times smaller, the mesh
+    /// frequencies dominate this 0.2 s window and the worst gear DOF
+    /// (gear 4 θx) is 2.9 % off in it (over 10 s with every excitation,
+    /// 0.22 %; docs/theory/time-integration.md §12).
     #[test]
     fn truncated_runs_start_from_the_full_static_deflection() {
-        let c = crate::config::LoadedConfig::builtin().unwrap();
+        let mut c = crate::config::LoadedConfig::builtin().unwrap();
+        c.model.turbine.torque_model = crate::config::TorqueModelConfig::Paper;
         let dt = Drivetrain::build(&c).unwrap();
         let model = dt.reduced_model().unwrap();
         let mut o =
             SimOptions::from_config(&c.model, ExcitationSet::parse("tvms,ts,pitch").unwrap());
+        o.mean_wind_m_s = 14.0;
         o.duration_s = 0.3;
         o.skip_s = 0.1;
         let full = simulate(&dt, &model, &o, &mut |_| {}).unwrap();

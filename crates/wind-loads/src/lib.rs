@@ -65,7 +65,7 @@ pub use azimuth::AzimuthTable;
 pub use error::{Result, WindError};
 pub use rotor::RotorGeometry;
 pub use series::{ConstantWind, FnWind, HarmonicWind, WindSeries, WindSpeed};
-pub use torque::{AeroTorque, AeroTorqueLoad, AzimuthSource, DisturbanceGain, TorqueComponents};
+pub use torque::{AeroTorque, AeroTorqueLoad, AzimuthSource, TorqueComponents, TorqueModel};
 pub use turbine::{HeierCp, OutsideRange, PowerCurve, PowerModel, Turbine};
 pub use turbulence::{AmplitudeRule, IecClass, Spectrum, Turbulence, TurbulenceParams};
 

@@ -1,17 +1,22 @@
 //! Aerodynamic rotor torque (paper Eq. 17; docs/theory/wind-loads.md §7, docs/theory/platform.md §2).
 //!
 //! ```text
-//! V_h(t) = v(t) + Σ_k Δv_k(t)                           (free wind + disturbances, e.g. Eq. 18)
-//! T(t)   = P(V_h)/ω + G(V_h) · (v_eq^ws(V_h, θ) + v_eq^ts(V_h, θ))
-//! G      = ρ A V_h C_p R / λ₀ = 2 P(V_h) / (ω V_h)        (Eq. 17, C_p and λ₀ frozen at V_h)
+//! V_h(t) = v(t) + Σ_k Δv_k(t)                      (free wind + disturbances, e.g. Eq. 18)
+//! T(t)   = T_s(V_h) + G(V_h) · (v_eq^ws(V_h, θ) + v_eq^ts(V_h, θ))   (wind-loads.8)
 //! ```
-//! The steady term follows the power curve at the *instantaneous* hub wind,
-//! which is how the paper computes the torque under turbulence (Fig. 11b);
-//! combined with shear and shadow it uses Eq. 17's linearised disturbance
-//! about that instantaneous wind (docs/theory/wind-loads.md §7, an assumption). docs/theory/wind-loads.md §7
-//! notes that the two are not mutually consistent (dP/dv ≈ 0 at 15 m/s on
-//! the surrogate curve, whereas Eq. 17 uses 2T₀/V_h); [`DisturbanceGain`]
-//! offers the curve slope as the alternative.
+//! The steady torque curve `T_s` and the gain `G` of the shear and shadow
+//! equivalent winds are set by one [`TorqueModel`] for every wind
+//! disturbance (docs/theory/wind-loads.md §7):
+//! * [`TorqueModel::PowerCurve`] (default): `T_s = P(v)/ω`, `G = dT_s/dv`,
+//!   the quasi-steady torque of the fixed-speed rotor at the hub wind and
+//!   every disturbance;
+//! * [`TorqueModel::Eq17`]: `T_s = T₀ (v/V₀)²`, `G = 2T_s(V_h)/V_h`, the
+//!   paper's Eq. 17 (torque coefficient frozen at the mean wind V₀) for
+//!   every disturbance;
+//! * [`TorqueModel::Paper`]: the paper's mix, `T_s = P(v)/ω` (its Fig. 11b)
+//!   with Eq. 17's `G = 2T_s(V_h)/V_h` for shear and shadow only. The two
+//!   disagree on the sensitivity to wind (`dP/dv ≈ 0` at 15 m/s on the
+//!   surrogate curve); kept to reproduce the paper.
 //!
 //! The rotor azimuth is that of the [`fe_core::ExcitationContext`] when it is
 //! known, otherwise `θ(t) = θ₀ + ω t` from the constant rotor speed
@@ -24,14 +29,25 @@ use crate::error::{Result, WindError};
 use crate::series::{ConstantWind, WindSpeed};
 use crate::turbine::Turbine;
 
-/// Gain of the shear / shadow equivalent-wind disturbance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DisturbanceGain {
-    /// Paper Eq. 17: `ρ A V_h C_p R/λ₀ = 2T₀/V_h`.
+/// The torque model every wind disturbance acts through
+/// (docs/theory/wind-loads.md §7, eq. wind-loads.8 and wind-loads.9).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum TorqueModel {
+    /// The power curve for every disturbance: `T_s(v) = P(v)/ω` and the
+    /// shear and shadow gain `G = dT_s/dv` at the hub wind (central
+    /// difference, ±0.01 m/s).
     #[default]
-    Eq17,
-    /// Slope of the steady torque curve `dT₀/dv` (central difference, ±0.01 m/s).
-    CurveSlope,
+    PowerCurve,
+    /// Eq. 17 for every disturbance: `T_s(v) = T₀ (v/V₀)²` with
+    /// `T₀ = P(V₀)/ω` (the torque coefficient `C_p/λ` frozen at `V₀`), and
+    /// `G = 2T_s(V_h)/V_h`.
+    Eq17 {
+        /// The mean wind V₀ the coefficient is frozen at (m/s, > 0).
+        mean_wind_m_s: f64,
+    },
+    /// The paper's mix: `T_s(v) = P(v)/ω` with Eq. 17's `G = 2T_s(V_h)/V_h`
+    /// for shear and shadow only.
+    Paper,
 }
 
 /// Where the rotor azimuth comes from.
@@ -85,7 +101,7 @@ pub struct AeroTorque {
     disturbances: Vec<Box<dyn WindSpeed>>,
     shear: bool,
     shadow: bool,
-    gain: DisturbanceGain,
+    model: TorqueModel,
     azimuth: AzimuthSource,
 }
 
@@ -96,7 +112,7 @@ impl std::fmt::Debug for AeroTorque {
             .field("disturbances", &self.disturbances.len())
             .field("shear", &self.shear)
             .field("shadow", &self.shadow)
-            .field("gain", &self.gain)
+            .field("model", &self.model)
             .field("azimuth", &self.azimuth)
             .finish()
     }
@@ -114,7 +130,7 @@ impl AeroTorque {
             disturbances: Vec::new(),
             shear: false,
             shadow: false,
-            gain: DisturbanceGain::Eq17,
+            model: TorqueModel::PowerCurve,
             azimuth: AzimuthSource::default(),
         })
     }
@@ -156,11 +172,20 @@ impl AeroTorque {
         self
     }
 
-    /// Choose the disturbance gain.
-    #[must_use]
-    pub fn with_gain(mut self, gain: DisturbanceGain) -> Self {
-        self.gain = gain;
-        self
+    /// Choose the torque model (default [`TorqueModel::PowerCurve`]); an
+    /// [`TorqueModel::Eq17`] mean wind must be finite and positive.
+    pub fn with_model(mut self, model: TorqueModel) -> Result<Self> {
+        if let TorqueModel::Eq17 { mean_wind_m_s: v } = model
+            && !(v.is_finite() && v > 0.0)
+        {
+            return Err(WindError::InvalidParameter {
+                name: "torque model mean wind (m/s)",
+                value: v,
+                reason: "must be finite and > 0".into(),
+            });
+        }
+        self.model = model;
+        Ok(self)
     }
 
     /// Choose the azimuth source.
@@ -237,8 +262,7 @@ impl AeroTorque {
                 ..TorqueComponents::default()
             });
         }
-        let omega = tb.omega();
-        let steady = tb.raw_power(v) / omega;
+        let steady = self.steady_at(v);
         let ws = if self.shear {
             tb.rotor.wind_shear_veq(v, theta)
         } else {
@@ -250,13 +274,7 @@ impl AeroTorque {
             0.0
         };
         let gain = if self.shear || self.shadow {
-            match self.gain {
-                DisturbanceGain::Eq17 => 2.0 * steady / v,
-                DisturbanceGain::CurveSlope => {
-                    let h = 0.01;
-                    (tb.raw_power(v + h) - tb.raw_power(v - h)) / (2.0 * h * omega)
-                }
-            }
+            self.gain_at(v, steady)
         } else {
             0.0
         };
@@ -269,6 +287,30 @@ impl AeroTorque {
             gain_n_m_per_m_s: gain,
             total_n_m: steady + gain * (ws + ts),
         })
+    }
+
+    /// The steady torque curve `T_s(v)` (N·m) of the model at the hub wind
+    /// `v` (m/s) inside the operating range (eq. wind-loads.9).
+    fn steady_at(&self, v: f64) -> f64 {
+        let tb = &self.turbine;
+        match self.model {
+            TorqueModel::PowerCurve | TorqueModel::Paper => tb.raw_power(v) / tb.omega(),
+            TorqueModel::Eq17 { mean_wind_m_s: v0 } => {
+                tb.raw_power(v0) / tb.omega() * (v / v0) * (v / v0)
+            }
+        }
+    }
+
+    /// The gain `G` (N·m per m/s) of the shear and shadow equivalent winds at
+    /// the hub wind `v` (m/s) whose steady torque is `steady` (N·m).
+    fn gain_at(&self, v: f64, steady: f64) -> f64 {
+        match self.model {
+            TorqueModel::PowerCurve => {
+                let h = 0.01;
+                (self.steady_at(v + h) - self.steady_at(v - h)) / (2.0 * h)
+            }
+            TorqueModel::Eq17 { .. } | TorqueModel::Paper => 2.0 * steady / v,
+        }
     }
 
     /// Total aerodynamic torque (N·m) at time `t` (s).
@@ -387,6 +429,87 @@ mod tests {
         let t0 = m.turbine().steady_torque(15.0).unwrap();
         for i in 0..10 {
             assert_eq!(m.torque(i as f64, None).unwrap(), t0);
+        }
+    }
+
+    /// The power-curve model is the power curve at the hub wind plus the
+    /// shear and shadow equivalent winds, to first order: against
+    /// `P(V_h + v_eq)/ω` the difference is the curvature term
+    /// `T_s'' v_eq²/2`; allowed 1.5 × that with `T_s''` at V_h (the curvature
+    /// changes by less than 50 % within |v_eq| ≤ 0.8 m/s of 13 m/s), plus
+    /// 1e-9 T₀ of round-off.
+    #[test]
+    fn power_curve_model_follows_the_curve_for_every_disturbance() {
+        let tb = Turbine::paper_1p5mw();
+        let m = AeroTorque::new(tb.clone())
+            .unwrap()
+            .with_constant_wind(13.0)
+            .unwrap()
+            .with_shear(true)
+            .with_shadow(true);
+        let ts = |v: f64| tb.raw_power(v) / tb.omega();
+        let h = 0.05;
+        let curv = ((ts(13.0 + h) - 2.0 * ts(13.0) + ts(13.0 - h)) / (h * h)).abs();
+        for k in 0..72 {
+            let az = k as f64 * 5.0_f64.to_radians();
+            let c = m.components(0.0, Some(az)).unwrap();
+            let veq = c.shear_veq_m_s + c.shadow_veq_m_s;
+            let want = ts(13.0 + veq);
+            let bound = 1.5 * 0.5 * curv * veq * veq + 1e-9 * c.steady_n_m;
+            assert!((c.total_n_m - want).abs() <= bound, "{az}: {c:?} vs {want}");
+        }
+    }
+
+    /// Eq. 17's model: at the mean wind the steady torque is P(V₀)/ω and the
+    /// gain 2T₀/V₀; at another hub wind the torque scales as (v/V₀)², so a
+    /// 1 m/s step from 15 m/s raises it by (16/15)² − 1 = 13.8 %.
+    #[test]
+    fn eq17_model_freezes_the_torque_coefficient_at_the_mean_wind() {
+        let tb = Turbine::paper_1p5mw();
+        let t0 = tb.steady_torque(15.0).unwrap();
+        let model = TorqueModel::Eq17 {
+            mean_wind_m_s: 15.0,
+        };
+        let at = |v: f64| {
+            AeroTorque::new(tb.clone())
+                .unwrap()
+                .with_constant_wind(v)
+                .unwrap()
+                .with_shadow(true)
+                .with_model(model)
+                .unwrap()
+                .components(0.0, Some(0.0))
+                .unwrap()
+        };
+        let c = at(15.0);
+        assert!((c.steady_n_m - t0).abs() <= 1e-12 * t0);
+        assert!((c.gain_n_m_per_m_s - 2.0 * t0 / 15.0).abs() <= 1e-12 * t0);
+        let r = at(16.0).steady_n_m / t0 - 1.0;
+        assert!((r - (256.0 / 225.0 - 1.0)).abs() < 1e-12, "{r}");
+    }
+
+    /// The paper's mix: the power curve's steady torque with Eq. 17's gain
+    /// 2T_s/V_h; and an invalid Eq. 17 mean wind is refused.
+    #[test]
+    fn paper_model_mixes_the_curve_with_eq17s_gain() {
+        let tb = Turbine::paper_1p5mw();
+        let c = AeroTorque::new(tb.clone())
+            .unwrap()
+            .with_constant_wind(14.0)
+            .unwrap()
+            .with_shear(true)
+            .with_model(TorqueModel::Paper)
+            .unwrap()
+            .components(0.0, Some(0.0))
+            .unwrap();
+        let ts = tb.raw_power(14.0) / tb.omega();
+        assert_eq!(c.steady_n_m, ts);
+        assert!((c.gain_n_m_per_m_s - 2.0 * ts / 14.0).abs() <= 1e-12 * ts);
+        for bad in [0.0, -3.0, f64::NAN] {
+            let r = AeroTorque::new(tb.clone())
+                .unwrap()
+                .with_model(TorqueModel::Eq17 { mean_wind_m_s: bad });
+            assert!(r.is_err(), "{bad}");
         }
     }
 

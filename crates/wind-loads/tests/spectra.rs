@@ -11,8 +11,8 @@ use std::f64::consts::PI;
 
 use fe_core::test_support::spectra::{hann_power, stray_ratio};
 use wind_loads::{
-    AeroTorque, AmplitudeRule, AzimuthSource, HarmonicWind, Spectrum, Turbine, Turbulence,
-    TurbulenceParams,
+    AeroTorque, AmplitudeRule, AzimuthSource, HarmonicWind, Spectrum, TorqueModel, Turbine,
+    Turbulence, TurbulenceParams,
 };
 
 /// The number `key` of the `[table3_turbine]` table.
@@ -49,7 +49,11 @@ fn wind_shear_torque_holds_only_3p_and_dc() {
     let model = AeroTorque::new(turbine.clone())
         .unwrap()
         .with_shear(true)
-        .with_azimuth(AzimuthSource::FixedSpeed { initial_rad: 0.3 });
+        .with_azimuth(AzimuthSource::FixedSpeed { initial_rad: 0.3 })
+        .with_model(TorqueModel::Eq17 {
+            mean_wind_m_s: 15.0,
+        })
+        .unwrap();
     let x = model.sample(&times).unwrap();
     let p = hann_power(&x).unwrap();
     let k3 = 3 * revs;

@@ -854,6 +854,14 @@ impl SimulationConfig {
                 crate::simulate::MAX_MODAL_CUTOFF,
             )?;
         }
+        if let crate::config::IntegratorConfig::Hht(a) = self.integrator
+            && !(-1.0 / 3.0..=0.0).contains(&a)
+        {
+            return Err(format!(
+                "simulation.integrator: hht = {} must lie in [-1/3, 0]",
+                short(a)
+            ));
+        }
         count(
             "simulation.output_every",
             self.output_every as u64,

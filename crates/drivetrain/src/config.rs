@@ -849,6 +849,46 @@ pub struct SimulationConfig {
     /// every mode is kept).
     #[serde(default)]
     pub modal_cutoff: Option<f64>,
+    /// Time-integration scheme (docs/theory/time-integration.md §1–2):
+    /// `"average-acceleration"` (default: Newmark γ = ½, β = ¼, no numerical
+    /// dissipation) or `{ hht = α }` (HHT-α, α ∈ [−1/3, 0], dissipating
+    /// modes with ω Δt ≫ 1).
+    #[serde(default, skip_serializing_if = "IntegratorConfig::is_default")]
+    pub integrator: IntegratorConfig,
+}
+
+/// Time-integration scheme of the simulations.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorConfig {
+    /// Newmark average acceleration (trapezoidal rule).
+    #[default]
+    AverageAcceleration,
+    /// HHT-α with this α (dimensionless, in [−1/3, 0]).
+    Hht(f64),
+}
+
+impl IntegratorConfig {
+    /// Whether this is the default scheme (average acceleration).
+    pub fn is_default(&self) -> bool {
+        *self == IntegratorConfig::AverageAcceleration
+    }
+
+    /// The newmark crate's scheme.
+    pub fn scheme(self) -> newmark::Scheme {
+        match self {
+            IntegratorConfig::AverageAcceleration => newmark::Scheme::AverageAcceleration,
+            IntegratorConfig::Hht(alpha) => newmark::Scheme::Hht { alpha },
+        }
+    }
+
+    /// A short label (`newmark`, `hht-0.05`).
+    pub fn label(self) -> String {
+        match self {
+            IntegratorConfig::AverageAcceleration => "newmark".into(),
+            IntegratorConfig::Hht(a) => format!("hht{a}"),
+        }
+    }
 }
 
 /// Calibration factors (1 = as written).
@@ -1275,6 +1315,29 @@ mod tests {
         let line = text.lines().position(|l| l.starts_with("bladez")).unwrap() + 1;
         assert!(e.contains(&format!("x.toml:{line}:")), "{e}");
         assert!(e.contains("bladez"), "{e}");
+    }
+
+    #[test]
+    fn hht_integrator_is_read_and_its_alpha_checked() {
+        let with = |line: &str| {
+            PAPER_1P5MW_TOML.replace("output_every = 10", &format!("output_every = 10\n{line}"))
+        };
+        let c = ModelConfig::parse(&with("integrator = { hht = -0.05 }"), "x.toml").unwrap();
+        assert_eq!(c.simulation.integrator, IntegratorConfig::Hht(-0.05));
+        assert_eq!(
+            c.simulation.integrator.scheme(),
+            newmark::Scheme::Hht { alpha: -0.05 }
+        );
+        let d =
+            ModelConfig::parse(&with("integrator = \"average-acceleration\""), "x.toml").unwrap();
+        assert!(d.simulation.integrator.is_default());
+        let e = ModelConfig::parse(&with("integrator = { hht = -0.5 }"), "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("simulation.integrator") && e.contains("-0.5"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -34,7 +34,7 @@ use faer::Mat;
 use fe_core::{CscMatrix, ExcitationContext};
 use newmark::{
     DenseBase, InitialState, LowRankSystem, ModalDamping, ModalSystem, NewmarkIntegrator,
-    RankOneTerm, Rayleigh, RunOptions, Scheme, SparseBase, TimeFn,
+    RankOneTerm, Rayleigh, RunOptions, SparseBase, TimeFn,
 };
 use platform::{BaseExcitation, Harmonic, PlatformMotion, RelativeWind};
 use serde::Serialize;
@@ -163,6 +163,10 @@ pub struct SimOptions {
     /// for the dropped ones (docs/theory/time-integration.md §12); `None`
     /// keeps every mode. Dimensionless.
     pub modal_cutoff: Option<f64>,
+    /// Time-integration scheme, the description's `simulation.integrator`
+    /// (a [`crate::fingerprint::RunKey`] sees it through the description
+    /// only).
+    pub integrator: crate::config::IntegratorConfig,
 }
 
 impl SimOptions {
@@ -180,6 +184,7 @@ impl SimOptions {
             openfast: None,
             tooth_contact: ToothContact::Linear,
             modal_cutoff: c.simulation.modal_cutoff,
+            integrator: c.simulation.integrator,
         }
     }
 
@@ -1591,7 +1596,7 @@ impl Recorder {
     }
 }
 
-/// Newmark (average acceleration) over `steps` steps in chunks of about 1 %
+/// The run's Newmark-family scheme over `steps` steps in chunks of about 1 %
 /// (progress reported after each), recording every `output_every`-th step.
 /// Returns the integrator's distinct warnings.
 fn integrate(
@@ -1604,7 +1609,7 @@ fn integrate(
 ) -> Res<Vec<String>> {
     let o = s.o;
     let nx = system.n();
-    let mut integ = NewmarkIntegrator::new(Scheme::AverageAcceleration)
+    let mut integ = NewmarkIntegrator::new(o.integrator.scheme())
         .map_err(|e| DrivetrainError::Model(format!("integrator: {e}")))?;
     let chunk = (steps / 100).max(o.output_every);
     let chunk = chunk - chunk % o.output_every;

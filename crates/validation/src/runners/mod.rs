@@ -55,6 +55,7 @@ pub(crate) const ALL: &[Runner] = &[
     runner!("drivetrain/shaft-modes", drivetrain::shaft_modes),
     runner!("drivetrain/paper-1p5mw", drivetrain::paper::run),
     runner!("drivetrain/paper-studies", drivetrain::studies::run),
+    runner!("drivetrain/time-step", drivetrain::timestep::run),
     runner!("drivetrain/builtin", drivetrain::builtin::run),
     runner!("drivetrain/lifetime", drivetrain::lifetime::run_case),
     runner!("drivetrain/cms-clamped-rim", drivetrain::cms::rim),

@@ -5,6 +5,8 @@
 //!   returns `f1_hz … fN_hz` of the FE model.
 //! * `drivetrain/builtin`: a built-in turbine's kinematics, reduction
 //!   accuracy and torsional modes ([`builtin`]).
+//! * `drivetrain/time-step`: amplitude error against the time step for
+//!   average acceleration and HHT-α ([`timestep`]).
 //! * `drivetrain/lifetime`: the design outputs of li2019 — mesh forces
 //!   against the torque balance and a lifetime set ([`lifetime`]).
 //! * `drivetrain/shaft-modes`: the same for a shaft along global x, with
@@ -23,6 +25,7 @@ pub(crate) mod cms;
 pub(crate) mod lifetime;
 pub(crate) mod paper;
 pub(crate) mod studies;
+pub(crate) mod timestep;
 
 /// The case's model (`input.toml`: `input = "<file>.inp"`, `modes = N`).
 fn case_model(ctx: &CaseContext) -> Result<(FeModel, usize), ErrorKind> {

@@ -3,6 +3,7 @@
 //! states a result is built here from the values of the run (the functions
 //! take the results and return the text), so it changes when the result
 //! changes; the unit tests below perturb a result and see the sentence change.
+use drivetrain::config::TorqueModelConfig;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -639,17 +640,29 @@ fn carrier_section(c: &Ctx, s: &mut String) {
 
 fn table5_section(c: &Ctx, s: &mut String) {
     s.push_str("## Table 5: gear 4 θz amplitude by excitation (10⁻⁵ rad)\n\nTwo measures: half the peak-to-peak after the transient (flexdrive's amplitude) and the largest line of the Hann spectrum (how the paper's values are read off its spectra). Their ratio differs by source (a pulse train such as the tower shadow spreads over many lines), so the comparison depends on the measure; both ranks are given.\n\n");
-    let v0 = c.studies("default_mean_wind_m_s");
-    if let Some(v0) = v0 {
-        let model = c
-            .studies("default_torque_model")
-            .and_then(|i| TORQUE_MODELS.get(i as usize))
-            .map_or("(unknown)", |m| m.0);
-        s.push_str(&format!("**The built-in model as it is** (reported, not checked): torque model `{model}` (the fixed-speed rotor's power curve for every wind disturbance, `docs/theory/wind-loads.md §7`), Table 3's mean wind {v0} m/s.\n\n"));
+    let model = |q: &str| {
+        c.studies(q)
+            .and_then(|i| TorqueModelConfig::ALL.get(i as usize).copied())
+    };
+    if let (Some(v0), Some(m)) = (
+        c.studies("default_mean_wind_m_s"),
+        model("default_torque_model"),
+    ) {
+        s.push_str(&format!(
+            "**The built-in model as it is** (reported, not checked): torque model `{}` ({}, `docs/theory/wind-loads.md §7`), mean wind {v0} m/s.\n\n",
+            m.name(),
+            m.summary()
+        ));
         table5_table(c, "default_", s);
         s.push_str(&format!("\n{}\n\n", order_sentence(c, "default_")));
     }
-    s.push_str("**The paper's reproduction** (checked, kind fitted-paper): torque model `paper` (the power curve for turbulence and the platform's relative wind, Eq. 17's gain 2T₀/V for shear and shadow, as the paper does) at 14 m/s. TUNED: this mean wind was chosen because it gives the paper's ranking and its pitch and surge spectra dominated by the 0.1 Hz line (Figs. 15–17), so the four rank checks confirm that choice rather than predict it. At Table 3's 15 m/s the same torque models keep the ranking (sensitivity table below), but pitch and surge act through the power curve's curvature at its peak and their largest line moves to 0.2 Hz (the built-in model's table above).\n\n");
+    let (Some(vp), Some(mp)) = (
+        c.studies("paper_mean_wind_m_s"),
+        model("paper_torque_model"),
+    ) else {
+        return;
+    };
+    s.push_str(&format!("**The paper's reproduction** (checked, kind fitted-paper): torque model `{}` ({}) at {vp} m/s. TUNED: this mean wind was chosen because it gives the paper's ranking and its pitch and surge spectra dominated by the 0.1 Hz line (Figs. 15–17), so the four rank checks confirm that choice rather than predict it. At Table 3's 15 m/s the same torque models keep the ranking (sensitivity table below), but pitch and surge act through the power curve's curvature at its peak and their largest line moves to 0.2 Hz.\n\n", mp.name(), mp.summary()));
     table5_table(c, "", s);
     s.push_str(&format!(
         "\n{} {} The turbulence intensity (12 %) and the damping are assumed; the generator stiffness factor is fitted to Table 2. The TVMS response depends on the unstated damping and on how close f_e12 is to a mode; heave reaches gear torsion through the hub's height in the sheared wind (ΔV = α V₀ Δh / H, docs/theory/platform.md §2; the base acceleration alone gives 7e-12 rad), which the paper does not explain (the Table 4 section tests the hypothesis of a 1 g vertical load).\n\n",
@@ -658,16 +671,6 @@ fn table5_section(c: &Ctx, s: &mut String) {
     ));
     sensitivity_table(c, s);
 }
-
-/// The torque models of the sensitivity study: (name, what it does).
-const TORQUE_MODELS: [(&str, &str); 3] = [
-    ("power-curve", "the power curve for every disturbance"),
-    ("eq17", "Eq. 17 (T₀ (v/V₀)²) for every disturbance"),
-    (
-        "paper",
-        "the power curve, Eq. 17's 2T₀/V for shear and shadow",
-    ),
-];
 
 /// One Table 5 table of the runs whose quantities start with `prefix`
 /// (`""`: the paper's reproduction, `"default_"`: the built-in model).
@@ -733,7 +736,7 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     }
     // the columns in the paper's order (Table 5's values, largest first)
     let sources: Vec<&str> = table5_rows(c).iter().map(|r| r.0).collect();
-    s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad) to the mean wind and to the torque model every wind disturbance acts through (`turbine.torque_model`). The built-in model uses `power-curve` at 15 m/s, the paper's reproduction `paper` at 14 m/s.\n\n| torque model | mean wind (m/s) |");
+    s.push_str("**Sensitivity of Table 5** (reported, not checked; 20 s runs, half the peak-to-peak, 10⁻⁵ rad) to the mean wind and to the torque model every wind disturbance acts through (`turbine.torque_model`).\n\n| torque model | mean wind (m/s) |");
     for src in &sources {
         s.push_str(&format!(" {src} |"));
     }
@@ -743,7 +746,8 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
     }
     s.push_str("---|\n");
     let (mut rows, mut yes) = (0, 0);
-    for (g, what) in TORQUE_MODELS {
+    for m in TorqueModelConfig::ALL {
+        let (g, what) = (m.name(), m.summary());
         for v in winds {
             s.push_str(&format!("| {g}: {what} | {v} |"));
             for src in &sources {
@@ -767,9 +771,9 @@ fn sensitivity_table(c: &Ctx, s: &mut String) {
         }
     }
     s.push_str(&format!("\nThe paper's order appears in {yes} of {rows} rows: where it appears only at some mean winds and gains, it follows from the assumed mean wind and torque model rather than being predicted by the model.\n\n"));
-    let at15: Vec<&str> = TORQUE_MODELS
+    let at15: Vec<&str> = TorqueModelConfig::ALL
         .iter()
-        .map(|m| m.0)
+        .map(|m| m.name())
         .filter(|g| {
             c.studies(&format!("sens_{g}_15_paper_order"))
                 .is_some_and(|x| x > 0.5)
@@ -882,6 +886,34 @@ gear4 = [5.34e-13, 0.3, 1.48e-13, 1.07e-6, 1.90e-12, 1.40e-5]
         );
         assert!(!tail.contains("tvms 4.35"), "{tail}");
         assert_ne!(same, tail);
+    }
+
+    #[test]
+    fn table5_section_names_the_runs_torque_models_from_the_results() {
+        let t = tables();
+        let mut v = amps(8.7e-5, 85e-5);
+        let m = v.get_mut("drivetrain-paper-studies").unwrap();
+        m.insert("default_mean_wind_m_s".into(), 15.0);
+        m.insert("default_torque_model".into(), 0.0);
+        m.insert("paper_mean_wind_m_s".into(), 14.0);
+        m.insert("paper_torque_model".into(), 2.0);
+        let c = Ctx { v: &v, tables: &t };
+        let mut s = String::new();
+        table5_section(&c, &mut s);
+        assert!(s.contains("torque model `power-curve`"), "{s}");
+        assert!(s.contains("mean wind 15 m/s"), "{s}");
+        assert!(
+            s.contains("torque model `paper`") && s.contains("at 14 m/s"),
+            "{s}"
+        );
+        // another default model: the sentence follows
+        v.get_mut("drivetrain-paper-studies")
+            .unwrap()
+            .insert("default_torque_model".into(), 1.0);
+        let c = Ctx { v: &v, tables: &t };
+        let mut s = String::new();
+        table5_section(&c, &mut s);
+        assert!(s.contains("torque model `eq17`"), "{s}");
     }
 
     #[test]

@@ -121,6 +121,19 @@ impl TorqueModelConfig {
         }
     }
 
+    /// What the model does, in a few words (for reports).
+    pub fn summary(self) -> &'static str {
+        match self {
+            TorqueModelConfig::PowerCurve => {
+                "the fixed-speed rotor's power curve for every wind disturbance"
+            }
+            TorqueModelConfig::Eq17 => "Eq. 17 (T₀ (v/V₀)²) for every wind disturbance",
+            TorqueModelConfig::Paper => {
+                "the paper's mix: the power curve for turbulence and the platform's relative wind, Eq. 17's gain 2T₀/V for shear and shadow"
+            }
+        }
+    }
+
     /// The wind-loads model for a run at the mean wind `mean_wind_m_s` (m/s).
     pub fn model(self, mean_wind_m_s: f64) -> wind_loads::TorqueModel {
         match self {

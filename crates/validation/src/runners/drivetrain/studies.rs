@@ -185,6 +185,11 @@ pub(crate) fn run(ctx: &CaseContext) -> Result<Out, ErrorKind> {
     let mut op = o.clone();
     op.mean_wind_m_s = inp.paper_mean_wind_m_s;
     let runs = excitation_runs(&paper, &red, &op)?;
+    out.insert("paper_mean_wind_m_s".into(), op.mean_wind_m_s);
+    out.insert(
+        "paper_torque_model".into(),
+        model_index(inp.paper_torque_model),
+    );
     ranking_checks(&runs, ctx, &inp, &mut out)?;
     sensitivity(&cfg, &red, &o, &inp, &mut out)?;
     let spectra = gear4_spectra(&runs, op.skip_s)?;
@@ -363,8 +368,9 @@ fn gear4_spectra(
 /// Table 5 of the built-in model as it is (reported): per single source
 /// `default_amp_<n>_rad` (half the peak-to-peak), `default_line_amp_<n>_rad`
 /// and `default_line_hz_<n>` (the largest spectral line), `default_rank_<n>`;
-/// `default_mean_wind_m_s` and `default_paper_order` (1 when the order is
-/// the paper's).
+/// `default_mean_wind_m_s`, `default_torque_model` (its index in
+/// [`TorqueModelConfig::ALL`]) and `default_paper_order` (1 when the order
+/// is the paper's).
 fn default_values(
     runs: &Runs,
     dt: &Drivetrain,
@@ -395,12 +401,20 @@ fn default_values(
     let same = rank.iter().map(|a| a.0).eq(PAPER_ORDER.iter().copied());
     out.insert("default_paper_order".into(), f64::from(u8::from(same)));
     out.insert("default_mean_wind_m_s".into(), o.mean_wind_m_s);
-    let m = TorqueModelConfig::ALL
-        .iter()
-        .position(|m| *m == dt.config.turbine.torque_model)
-        .map_or(f64::NAN, |i| i as f64);
-    out.insert("default_torque_model".into(), m);
+    out.insert(
+        "default_torque_model".into(),
+        model_index(dt.config.turbine.torque_model),
+    );
     Ok(())
+}
+
+/// The position of `m` in [`TorqueModelConfig::ALL`] (how a quantity names
+/// a torque model).
+fn model_index(m: TorqueModelConfig) -> f64 {
+    TorqueModelConfig::ALL
+        .iter()
+        .position(|x| *x == m)
+        .map_or(f64::NAN, |i| i as f64)
 }
 
 /// The paper's Table 5 order of the single sources.

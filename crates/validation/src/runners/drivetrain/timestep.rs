@@ -151,10 +151,11 @@ pub(crate) fn run(ctx: &CaseContext) -> Result<Quantities, ErrorKind> {
         })
         .collect::<Result<_, ErrorKind>>()?;
     let mut out = Quantities::new();
-    for (s, h, e, n) in &errors {
+    for (s, h, e, _) in &errors {
         out.insert(format!("err_{}_{h}", s.label()), *e);
-        out.insert("n_compared".into(), *n as f64);
     }
+    let compared = errors.iter().map(|x| x.3).max().unwrap_or(0);
+    out.insert("n_compared".into(), compared as f64);
     // second order: e(h) = C (h² − h_ref²), the reference's own error
     // included, so e(h₂)/e(h₁) = (h₂² − h_ref²)/(h₁² − h_ref²)
     let nm: Vec<(f64, f64)> = errors

@@ -190,9 +190,9 @@ pub(crate) fn run(ctx: &CaseContext) -> Result<Out, ErrorKind> {
         "paper_torque_model".into(),
         model_index(inp.paper_torque_model),
     );
-    ranking_checks(&runs, ctx, &inp, &mut out)?;
-    sensitivity(&cfg, &red, &o, &inp, &mut out)?;
     let spectra = gear4_spectra(&runs, op.skip_s)?;
+    ranking_checks(&runs, &spectra, ctx, &inp, &mut out)?;
+    sensitivity(&cfg, &red, &o, &inp, &mut out)?;
     spectral_checks(&paper, &op, &runs, &spectra, &mut out)?;
     // Table 4: absolute amplitudes of every gear under heave (reported)
     if let Some((h, _)) = runs.iter().find(|(r, _)| r.source == "heave") {
@@ -365,41 +365,54 @@ fn gear4_spectra(
         .map_err(ErrorKind::from)
 }
 
-/// Table 5 of the built-in model as it is (reported): per single source
-/// `default_amp_<n>_rad` (half the peak-to-peak), `default_line_amp_<n>_rad`
-/// and `default_line_hz_<n>` (the largest spectral line), `default_rank_<n>`;
-/// `default_mean_wind_m_s`, `default_torque_model` (its index in
-/// [`TorqueModelConfig::ALL`]) and `default_paper_order` (1 when the order
-/// is the paper's).
-fn default_values(
+/// Table 5 of the runs `runs` (whose gear 4 θz spectra are `spectra`), per
+/// single source `n`: `<prefix>amp_<n>_rad` (half the peak-to-peak),
+/// `<prefix>rank_<n>` (1 = largest), `<prefix>line_amp_<n>_rad` and
+/// `<prefix>line_hz_<n>` (the largest spectral line: the paper reads its
+/// amplitudes off spectra), and
+/// `<prefix>paper_order` (1 when the order by half the peak-to-peak is the
+/// paper's).
+fn table5_values(
     runs: &Runs,
-    dt: &Drivetrain,
-    o: &SimOptions,
+    spectra: &BTreeMap<String, fe_core::signal::Spectrum>,
+    prefix: &str,
     out: &mut Out,
 ) -> Result<(), ErrorKind> {
-    let spectra = gear4_spectra(runs, o.skip_s)?;
     let mut rank: Vec<(&str, f64)> = Vec::new();
     for n in ExcitationSet::NAMES {
         let (r, _) = runs
             .iter()
             .find(|(r, _)| r.source == n)
             .ok_or_else(|| ErrorKind::result(format!("no run for {n}")))?;
-        out.insert(format!("default_amp_{n}_rad"), r.gear4_theta_z_rad);
+        out.insert(format!("{prefix}amp_{n}_rad"), r.gear4_theta_z_rad);
         rank.push((n, r.gear4_theta_z_rad));
         if let Some(x) = spectra
             .get(n)
-            .and_then(|s| largest_lines(s, 1, 0.04).into_iter().next())
+            .and_then(|s| largest_lines(s, 1, LINE_SEPARATION_HZ).into_iter().next())
         {
-            out.insert(format!("default_line_amp_{n}_rad"), x.amplitude);
-            out.insert(format!("default_line_hz_{n}"), x.frequency_hz);
+            out.insert(format!("{prefix}line_amp_{n}_rad"), x.amplitude);
+            out.insert(format!("{prefix}line_hz_{n}"), x.frequency_hz);
         }
     }
     rank.sort_by(|a, b| b.1.total_cmp(&a.1));
     for (i, (n, _)) in rank.iter().enumerate() {
-        out.insert(format!("default_rank_{n}"), (i + 1) as f64);
+        out.insert(format!("{prefix}rank_{n}"), (i + 1) as f64);
     }
     let same = rank.iter().map(|a| a.0).eq(PAPER_ORDER.iter().copied());
-    out.insert("default_paper_order".into(), f64::from(u8::from(same)));
+    out.insert(format!("{prefix}paper_order"), f64::from(u8::from(same)));
+    Ok(())
+}
+
+/// Table 5 of the built-in model as it is (reported, [`table5_values`]
+/// with the prefix `default_`), its `default_mean_wind_m_s` and
+/// `default_torque_model` (the index in [`TorqueModelConfig::ALL`]).
+fn default_values(
+    runs: &Runs,
+    dt: &Drivetrain,
+    o: &SimOptions,
+    out: &mut Out,
+) -> Result<(), ErrorKind> {
+    table5_values(runs, &gear4_spectra(runs, o.skip_s)?, "default_", out)?;
     out.insert("default_mean_wind_m_s".into(), o.mean_wind_m_s);
     out.insert(
         "default_torque_model".into(),
@@ -416,6 +429,10 @@ fn model_index(m: TorqueModelConfig) -> f64 {
         .position(|x| *x == m)
         .map_or(f64::NAN, |i| i as f64)
 }
+
+/// Separation (Hz) of distinct spectral lines in the excitation runs'
+/// spectra (0.025 Hz resolution).
+const LINE_SEPARATION_HZ: f64 = 0.04;
 
 /// The paper's Table 5 order of the single sources.
 const PAPER_ORDER: [&str; 7] = ["ts", "pitch", "surge", "wt", "tvms", "ws", "heave"];
@@ -474,29 +491,29 @@ fn sensitivity(
     Ok(())
 }
 
-/// Table 5: rank and amplitude of every source, log ratios to the paper.
+/// Table 5 of the paper's reproduction ([`table5_values`], no prefix) and
+/// the log ratios of its amplitudes to the paper's.
 fn ranking_checks(
     runs: &Runs,
+    spectra: &BTreeMap<String, fe_core::signal::Spectrum>,
     ctx: &CaseContext,
     inp: &Input,
     out: &mut Out,
 ) -> Result<(), ErrorKind> {
+    table5_values(runs, spectra, "", out)?;
     let amp = |n: &str| {
         runs.iter()
             .find(|(r, _)| r.source == n)
             .map_or(f64::NAN, |(r, _)| r.gear4_theta_z_rad)
     };
-    let mut rank: Vec<(&str, f64)> = ExcitationSet::NAMES.iter().map(|n| (*n, amp(n))).collect();
-    rank.sort_by(|a, b| b.1.total_cmp(&a.1));
     let t5 = read_toml(&ctx.file(&inp.table5))?;
     let t5 = t5
         .get("table5_gear4_theta_z_amplitude_1e-5_rad")
         .and_then(|v| v.as_table())
         .ok_or_else(|| ErrorKind::result("paper_tables.toml: no Table 5"))?;
-    for (i, (n, a)) in rank.iter().enumerate() {
-        out.insert(format!("rank_{n}"), (i + 1) as f64);
-        out.insert(format!("amp_{n}_rad"), *a);
-        let key = match *n {
+    for n in ExcitationSet::NAMES {
+        let a = amp(n);
+        let key = match n {
             "tvms" => "tvms",
             "wt" => "wind_turbulence",
             "ws" => "wind_shear",
@@ -546,17 +563,7 @@ fn spectral_checks(
             .get(n)
             .ok_or_else(|| ErrorKind::result(format!("no run for {n}")))
     };
-    let sep = 0.04;
-    // Table 5's measure: the paper reads amplitudes off spectra, so the
-    // largest spectral line of every source is reported beside half the
-    // peak-to-peak (their ratio differs by source)
-    for n in ExcitationSet::NAMES {
-        let l = largest_lines(spec(n)?, 1, sep);
-        if let Some(x) = l.first() {
-            out.insert(format!("line_amp_{n}_rad"), x.amplitude);
-            out.insert(format!("line_hz_{n}"), x.frequency_hz);
-        }
-    }
+    let sep = LINE_SEPARATION_HZ;
     for n in ["ws", "heave"] {
         let s = spec(n)?;
         let l = largest_lines(s, 2, sep);
